@@ -1,0 +1,109 @@
+"""Exceptions and warnings of cdpr_fast.
+
+Every error a user can cause is one of these classes; each inherits from the builtin a user would
+catch anyway (``ValueError`` for bad input, ``RuntimeError`` for a failed solve). Errors raised by
+the Rust core carry the offending ``field`` and ``value`` (input errors) or the ``iterations`` and
+``residual`` (convergence errors) as attributes.
+"""
+
+from __future__ import annotations
+
+
+class CdprError(Exception):
+    """Base class of all cdpr_fast errors."""
+
+
+class InvalidInputError(CdprError, ValueError):
+    """An argument is NaN, infinite, of the wrong shape or outside its physical range.
+
+    Attributes
+    ----------
+    field : str or None
+        Name of the offending argument or field.
+    value : float or None
+        The offending value (first offending component of an array).
+    """
+
+    field: str | None = None
+    value: float | None = None
+
+
+class InvalidConfigError(CdprError, ValueError):
+    """A robot description (file or dataclass) is malformed or non-physical."""
+
+
+class ConvergenceError(CdprError, RuntimeError):
+    """An iterative solve did not meet its tolerances.
+
+    Attributes
+    ----------
+    iterations : int or None
+        Iterations performed.
+    residual : float or None
+        Last residual, in the solve's normalised units.
+    """
+
+    iterations: int | None = None
+    residual: float | None = None
+
+
+class SlackCableError(CdprError, RuntimeError):
+    """A cable cannot carry tension in the requested configuration."""
+
+
+class InfeasiblePoseError(CdprError, RuntimeError):
+    """No admissible tension distribution exists for the pose and wrench."""
+
+
+class DegenerateConfigurationError(CdprError, RuntimeError):
+    """A configuration the model cannot represent (e.g. a vertical cable folded on itself)."""
+
+
+class CdprWarning(UserWarning):
+    """Base class of cdpr_fast warnings."""
+
+
+class ConvergenceWarning(CdprWarning):
+    """Some items of a batch failed to converge (or a result is poorly conditioned)."""
+
+
+class InvalidInputWarning(CdprWarning):
+    """Some items of a batch had invalid inputs; their outputs are NaN."""
+
+
+#: Status codes of batch outputs (``status`` arrays), as produced by the Rust core.
+STATUS_OK = 0
+STATUS_INVALID_INPUT = 1
+STATUS_NOT_CONVERGED = 2
+STATUS_SLACK = 3
+STATUS_INFEASIBLE = 4
+STATUS_DEGENERATE = 5
+
+STATUS_MESSAGES: dict[int, str] = {
+    STATUS_OK: "ok",
+    STATUS_INVALID_INPUT: "invalid input",
+    STATUS_NOT_CONVERGED: "not converged",
+    STATUS_SLACK: "slack cable",
+    STATUS_INFEASIBLE: "infeasible",
+    STATUS_DEGENERATE: "degenerate configuration",
+}
+
+__all__ = [
+    "STATUS_DEGENERATE",
+    "STATUS_INFEASIBLE",
+    "STATUS_INVALID_INPUT",
+    "STATUS_MESSAGES",
+    "STATUS_NOT_CONVERGED",
+    "STATUS_OK",
+    "STATUS_SLACK",
+    "CdprError",
+    "CdprWarning",
+    "ConvergenceError",
+    "ConvergenceWarning",
+    "DegenerateConfigurationError",
+    "InfeasiblePoseError",
+    "InvalidConfigError",
+    "InvalidInputError",
+    "InvalidInputWarning",
+    "SlackCableError",
+]

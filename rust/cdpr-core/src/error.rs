@@ -1,0 +1,151 @@
+//! The one error type of the core and the per-item status codes of batch calls.
+
+use std::fmt;
+
+/// Per-item outcome of a batch call (stored as `i32` in the output arrays).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(i32)]
+pub enum Status {
+    /// Solved; all outputs are valid.
+    Ok = 0,
+    /// An input of this item is out of range (NaN, inf, non-physical); outputs are NaN.
+    InvalidInput = 1,
+    /// The iterative solve did not converge; outputs are NaN.
+    NotConverged = 2,
+    /// The cable cannot carry tension here (slack); outputs are NaN.
+    Slack = 3,
+    /// No admissible tension distribution exists for this pose and wrench; outputs are NaN.
+    Infeasible = 4,
+    /// A degenerate configuration the model cannot represent; outputs are NaN.
+    Degenerate = 5,
+}
+
+impl Status {
+    /// The status as stored in batch output arrays.
+    pub fn code(self) -> i32 {
+        self as i32
+    }
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = match self {
+            Status::Ok => "ok",
+            Status::InvalidInput => "invalid input",
+            Status::NotConverged => "not converged",
+            Status::Slack => "slack cable",
+            Status::Infeasible => "infeasible",
+            Status::Degenerate => "degenerate configuration",
+        };
+        f.write_str(s)
+    }
+}
+
+/// Everything that can go wrong in the core. No function of the crate panics on user input;
+/// every failure is one of these.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CdprError {
+    /// An input is NaN, infinite or outside its physical range.
+    #[error("{field} = {value}: {reason}")]
+    InvalidInput {
+        /// Name of the argument or field (as the Python API spells it), e.g. `"l0"`.
+        field: String,
+        /// The offending value (the first offending component for vectors).
+        value: f64,
+        /// What was expected.
+        reason: String,
+    },
+    /// An iterative solve stopped without meeting its tolerances.
+    #[error("{what} did not converge after {iterations} iterations (residual {residual:.3e})")]
+    NotConverged {
+        /// Which solve.
+        what: String,
+        /// Iterations performed.
+        iterations: u32,
+        /// Last residual, in the solve's own normalised units.
+        residual: f64,
+    },
+    /// A cable would have to push or be slack.
+    #[error("slack cable: {context}")]
+    Slack {
+        /// What was found (which cable, which tension).
+        context: String,
+    },
+    /// No admissible tension distribution exists.
+    #[error("infeasible: {context}")]
+    Infeasible {
+        /// Which cables hit which bounds.
+        context: String,
+    },
+    /// A configuration the model cannot represent (e.g. an exactly vertical cable folded on itself).
+    #[error("degenerate configuration: {context}")]
+    Degenerate {
+        /// What is degenerate.
+        context: String,
+    },
+}
+
+impl CdprError {
+    /// Shorthand for [`CdprError::InvalidInput`].
+    pub fn invalid(field: impl Into<String>, value: f64, reason: impl Into<String>) -> Self {
+        CdprError::InvalidInput {
+            field: field.into(),
+            value,
+            reason: reason.into(),
+        }
+    }
+
+    /// The batch status code of this error.
+    pub fn status(&self) -> Status {
+        match self {
+            CdprError::InvalidInput { .. } => Status::InvalidInput,
+            CdprError::NotConverged { .. } => Status::NotConverged,
+            CdprError::Slack { .. } => Status::Slack,
+            CdprError::Infeasible { .. } => Status::Infeasible,
+            CdprError::Degenerate { .. } => Status::Degenerate,
+        }
+    }
+
+    /// Prefix the field name (e.g. `"cables[3]."`), for errors raised inside a larger model.
+    pub fn in_field(self, prefix: &str) -> Self {
+        match self {
+            CdprError::InvalidInput {
+                field,
+                value,
+                reason,
+            } => CdprError::InvalidInput {
+                field: format!("{prefix}{field}"),
+                value,
+                reason,
+            },
+            other => other,
+        }
+    }
+}
+
+/// Check that `value` is finite, naming `field` otherwise.
+pub fn check_finite(field: &str, value: f64) -> Result<f64, CdprError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(CdprError::invalid(field, value, "must be finite"))
+    }
+}
+
+/// Check that `value` is finite and strictly positive.
+pub fn check_positive(field: &str, value: f64) -> Result<f64, CdprError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(CdprError::invalid(field, value, "must be finite and > 0"))
+    }
+}
+
+/// Check that `value` is finite and non-negative.
+pub fn check_non_negative(field: &str, value: f64) -> Result<f64, CdprError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(CdprError::invalid(field, value, "must be finite and >= 0"))
+    }
+}

@@ -1,0 +1,13 @@
+//! # cdpr-core
+//!
+//! Pure-Rust numerics of cdpr_fast: the elastic catenary of a heavy, extensible cable, and the
+//! batch kernels built on it. No Python here: `cargo test` and `cargo bench` run standalone.
+//! Units are SI throughout (m, N, kg, rad).
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod catenary;
+pub mod error;
+pub mod parallel;
+
+pub use error::{CdprError, Status};
