@@ -35,8 +35,8 @@ from .errors import (
 )
 
 __all__ = [
-    "CableStiffness",
     "CableState",
+    "CableStiffness",
     "SolveResult",
     "endpoint",
     "flexibility",
@@ -104,7 +104,9 @@ def _broadcast(
     except ValueError as exc:
         names = ", ".join([*arrays, *vecs])
         raise InvalidInputError(f"{names}: shapes do not broadcast ({exc})") from None
-    out = {k: np.ascontiguousarray(np.broadcast_to(a, shape).reshape(-1)) for k, a in arrays.items()}
+    out = {
+        k: np.ascontiguousarray(np.broadcast_to(a, shape).reshape(-1)) for k, a in arrays.items()
+    }
     for k, v in vecs.items():
         out[k] = np.ascontiguousarray(np.broadcast_to(v, (*shape, 3)).reshape(-1))
     return shape, out
@@ -233,7 +235,9 @@ def solve(
     """
     if _is_scalar(x, z, l0, weight, ea) and threads is None:
         names = ("x", "z", "l0", "weight", "ea")
-        args = [float(as_float_array(k, v)) for k, v in zip(names, (x, z, l0, weight, ea), strict=True)]
+        args = [
+            float(as_float_array(k, v)) for k, v in zip(names, (x, z, l0, weight, ea), strict=True)
+        ]
         fx, fz, tb, ta, it, res = _core.catenary_solve(
             *args, max_iter=max_iter, rtol_position=rtol_position, rtol_force=rtol_force
         )
@@ -456,7 +460,10 @@ def stiffness(
     status = out["status"].reshape(shape)
     if shape == () and status != STATUS_OK:
         _core.catenary_check_spatial(
-            a["exit_point"], a["attachment"], float(a["l0"][0]), float(a["weight"][0]),
+            a["exit_point"],
+            a["attachment"],
+            float(a["l0"][0]),
+            float(a["weight"][0]),
             float(a["ea"][0]),
         )
     report_failures(status, "catenary.stiffness")
@@ -548,8 +555,9 @@ def profile_between(
     fz = k.force[..., 2]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", InvalidInputWarning)
-        pts = profile(np.where(np.isnan(fx), 0.0, fx), np.where(np.isnan(fz), -1.0, fz),
-                      l0, weight, ea, n=n)
+        pts = profile(
+            np.where(np.isnan(fx), 0.0, fx), np.where(np.isnan(fz), -1.0, fz), l0, weight, ea, n=n
+        )
     world = a_pt[..., None, :] + pts[..., 0:1] * u[..., None, :]
     world[..., 2] += pts[..., 1]
     world[np.isnan(fx)] = np.nan

@@ -110,7 +110,14 @@ impl State {
                 "a vertical cable (fx = 0) needs fz and fz - weight*l0 of one strict sign",
             ));
         }
-        let (p, g) = if lowest_inside {
+        let (p, g) = if fx > 0.0 && fz.abs().max(fa.abs()) <= 1e-8 * fx {
+            // Vertical forces negligible against fx (a taut, nearly level, light cable): the
+            // series of either branch in α = fa/fx, β = fz/fx, exact to O(α⁴) (< 1e-32). It
+            // stays exact where w is so small that the products below would go subnormal.
+            let (al, be) = (fa / fx, fz / fx);
+            let m = al * al + al * be + be * be;
+            (l0 / fx * (1.0 - m / 6.0), l0 / fx * (1.0 - m / 2.0))
+        } else if lowest_inside {
             // The lowest point lies inside the span: both asinh terms add, no cancellation,
             // and w > 0 because fz > fa.
             (
@@ -281,11 +288,16 @@ fn initial_force(x: f64, z: f64, cable: &Cable) -> (f64, f64) {
     let wn = w * x / chord;
     let a = wn * wn * l0 * l0 * l0 / 24.0;
     let g = |tau: f64| l0 * tau / ea - a / (tau * tau) - (chord - l0);
-    // Newton in ln τ on the increasing function g, from above the root.
-    let mut tau = (ea * (chord / l0 - 1.0))
-        .max((a / (chord - l0).abs().max(1e-300)).sqrt())
-        .max((a * ea / l0).cbrt())
-        .max(f64::MIN_POSITIVE);
+    // Newton in ln τ on the increasing function g, from an upper bound of its root:
+    // T1 + T2 when l0 ≤ chord, min(T2, sqrt(a/(l0 − chord))) otherwise, with T1 = EA (chord −
+    // l0)/l0 the straight-spring tension and T2 = (a EA/l0)^(1/3) the level, exactly-long one.
+    let t2 = (a * ea / l0).cbrt();
+    let mut tau = if chord >= l0 {
+        ea * (chord - l0) / l0 + t2
+    } else {
+        t2.min((a / (l0 - chord)).sqrt())
+    }
+    .max(f64::MIN_POSITIVE);
     for _ in 0..40 {
         let gt = g(tau);
         let dg = l0 * tau / ea + 2.0 * a / (tau * tau); // τ dg/dτ
