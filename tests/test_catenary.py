@@ -4,13 +4,10 @@ from __future__ import annotations
 
 import warnings
 
+import cdpr_fast.catenary as cat
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
-import cdpr_fast.catenary as cat
 from cdpr_fast.errors import (
     STATUS_INVALID_INPUT,
     STATUS_OK,
@@ -20,6 +17,8 @@ from cdpr_fast.errors import (
     InvalidInputWarning,
     SlackCableError,
 )
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 G = 9.81
 
@@ -186,7 +185,7 @@ def test_massless_limit_is_the_straight_spring():
     np.testing.assert_allclose(k, expect, rtol=1e-12, atol=1e-12 * ea / l0)
     np.testing.assert_allclose(f, tau * e, rtol=1e-12)
     # And a very light cable is within O(w l0/τ) of it.
-    k2, f2 = cat.stiffness(a, b, l0, 1e-9, ea)
+    k2, _ = cat.stiffness(a, b, l0, 1e-9, ea)
     np.testing.assert_allclose(k2, expect, rtol=1e-8, atol=1e-8 * ea / l0)
 
 
@@ -203,7 +202,7 @@ def test_vertical_cable():
     assert k[0, 0] == pytest.approx(1 / (l0 / ea + p), rel=1e-12)
     assert k[2, 2] == pytest.approx(ea / l0, rel=1e-12)
     # Almost vertical: continuous.
-    k3, f3 = cat.stiffness(a, b + [1e-9, 0, 0], l0, w, ea)
+    k3, _ = cat.stiffness(a, b + np.array([1e-9, 0, 0]), l0, w, ea)
     np.testing.assert_allclose(k3, k, rtol=1e-6, atol=1e-6 * k[2, 2])
 
 
@@ -223,7 +222,7 @@ def test_inextensible_and_parabolic_limits():
 def test_cable_longer_than_chord_is_tensioned_by_its_weight():
     r = cat.solve([8.0, 8.0, 0.5, 10.0], [-3.0, 3.0, -6.0, 0.0], 12.0, 1.0, 1e6)
     assert r.success.all() and (r.fx > 0).all() and (r.tension_platform > 0).all()
-    x, z = cat.endpoint(r.fx, r.fz, 12.0, 1.0, 1e6)
+    x, _ = cat.endpoint(r.fx, r.fz, 12.0, 1.0, 1e6)
     np.testing.assert_allclose(x, [8.0, 8.0, 0.5, 10.0], atol=1e-11)
 
 
