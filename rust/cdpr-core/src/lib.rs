@@ -9,5 +9,9 @@
 pub mod catenary;
 pub mod error;
 pub mod parallel;
+pub mod qp;
+pub mod robot;
+pub mod statics;
+pub mod stiffness;
 
 pub use error::{CdprError, Status};

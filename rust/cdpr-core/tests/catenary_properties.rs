@@ -30,7 +30,8 @@ fn random_case(rng: &mut Rng) -> (f64, f64, Cable) {
     let tau = w * l0 / sag;
     let ang = if rng.uniform() < 0.1 {
         // near-vertical, either way
-        (if rng.uniform() < 0.5 { -1.0 } else { 1.0 }) * rng.range(1.55, 1.5707)
+        (if rng.uniform() < 0.5 { -1.0 } else { 1.0 })
+            * rng.range(1.55, std::f64::consts::FRAC_PI_2 - 1e-4)
     } else {
         rng.range(-1.45, 1.45)
     };

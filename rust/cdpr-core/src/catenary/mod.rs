@@ -354,6 +354,21 @@ fn initial_force(x: f64, z: f64, cable: &Cable) -> (f64, f64) {
 ///   length (the cable would fold onto itself).
 /// - [`CdprError::NotConverged`] with the iterations and the residual. Never a silent fallback.
 pub fn solve(x: f64, z: f64, cable: &Cable, opts: &SolveOptions) -> Result<Solution, CdprError> {
+    solve_from(x, z, cable, opts, None)
+}
+
+/// [`solve`] from a given starting force `(fx, fz)` (e.g. the previous solution in a
+/// continuation); `None` uses the built-in start. A start with `fx ≤ 0` is ignored.
+///
+/// # Errors
+/// As [`solve`].
+pub fn solve_from(
+    x: f64,
+    z: f64,
+    cable: &Cable,
+    opts: &SolveOptions,
+    start: Option<(f64, f64)>,
+) -> Result<Solution, CdprError> {
     check_non_negative("x", x)?;
     check_finite("z", z)?;
     cable.validate()?;
@@ -378,7 +393,10 @@ pub fn solve(x: f64, z: f64, cable: &Cable, opts: &SolveOptions) -> Result<Solut
     }
     let floor = 8.0 * f64::EPSILON * (x + z.abs() + l0);
     let tol_pos = (opts.rtol_position * chord).max(floor);
-    let (fx0, fz0) = initial_force(x, z, cable);
+    let (fx0, fz0) = match start {
+        Some((fx, fz)) if fx > 0.0 && fx.is_finite() && fz.is_finite() => (fx, fz),
+        _ => initial_force(x, z, cable),
+    };
     let target = Vector2::new(x, z);
     let mut st = State::new(fx0, fz0, cable)?;
     let mut r = st.endpoint() - target;

@@ -1,0 +1,244 @@
+//! The robot description (cables, platform, gravity) and the platform pose.
+//!
+//! World frame z up, gravity `g` along −z. A pose is the position `p` of the platform reference
+//! point and a rotation vector `φ` (R = exp([φ]×)); attachment `b_i` (platform frame) sits at
+//! `B_i = p + R b_i` in the world. Wrenches on the platform are (force, moment about `p`).
+
+use crate::error::{check_finite, check_non_negative, check_positive, CdprError};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3, Vector6};
+
+/// One cable of a robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotCable {
+    /// Exit point A (pulley), world frame [m].
+    pub exit_point: Vector3<f64>,
+    /// Attachment b, platform frame [m] (zero for a point platform).
+    pub attachment: Vector3<f64>,
+    /// Weight per unstrained length `ρ g` [N/m].
+    pub weight: f64,
+    /// Axial rigidity EA [N].
+    pub ea: f64,
+    /// Minimum admissible tension at the platform [N].
+    pub tension_min: f64,
+    /// Maximum admissible tension at the exit point [N] (may be +∞).
+    pub tension_max: f64,
+}
+
+/// The platform: a rigid body (6 DOF) or a point mass (3 DOF).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Platform {
+    /// True for a rigid 6-DOF platform, false for a 3-DOF point mass.
+    pub rigid: bool,
+    /// Mass [kg].
+    pub mass: f64,
+    /// Centre of mass, platform frame [m].
+    pub com: Vector3<f64>,
+    /// Inertia about the centre of mass, platform frame [kg m²].
+    pub inertia: Matrix3<f64>,
+}
+
+/// A cable robot, validated on construction and immutable afterwards.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    cables: Vec<RobotCable>,
+    platform: Platform,
+    gravity: f64,
+}
+
+fn check_vec(field: &str, v: &Vector3<f64>) -> Result<(), CdprError> {
+    for k in 0..3 {
+        check_finite(field, v[k])?;
+    }
+    Ok(())
+}
+
+impl Robot {
+    /// Build and validate a robot.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] naming the field (`cables[i].ea`, `platform.mass`, …).
+    pub fn new(
+        cables: Vec<RobotCable>,
+        platform: Platform,
+        gravity: f64,
+    ) -> Result<Self, CdprError> {
+        if cables.is_empty() {
+            return Err(CdprError::invalid("cables", 0.0, "a robot needs cables"));
+        }
+        for (i, c) in cables.iter().enumerate() {
+            let f = |name: &str| format!("cables[{i}].{name}");
+            check_vec(&f("exit_point"), &c.exit_point)?;
+            check_vec(&f("attachment"), &c.attachment)?;
+            check_non_negative(&f("weight"), c.weight)?;
+            check_positive(&f("ea"), c.ea)?;
+            check_non_negative(&f("tension_min"), c.tension_min)?;
+            if c.tension_max.is_nan() || c.tension_max <= c.tension_min {
+                return Err(CdprError::invalid(
+                    f("tension_max"),
+                    c.tension_max,
+                    "must exceed tension_min",
+                ));
+            }
+            if !platform.rigid && c.attachment != Vector3::zeros() {
+                return Err(CdprError::invalid(
+                    f("attachment"),
+                    c.attachment.amax(),
+                    "a point platform has all attachments at its reference point",
+                ));
+            }
+        }
+        check_positive("platform.mass", platform.mass)?;
+        check_vec("platform.center_of_mass", &platform.com)?;
+        for v in platform.inertia.iter() {
+            check_finite("platform.inertia", *v)?;
+        }
+        check_non_negative("gravity", gravity)?;
+        Ok(Robot {
+            cables,
+            platform,
+            gravity,
+        })
+    }
+
+    /// The cables.
+    pub fn cables(&self) -> &[RobotCable] {
+        &self.cables
+    }
+
+    /// The platform.
+    pub fn platform(&self) -> &Platform {
+        &self.platform
+    }
+
+    /// Gravity [m/s²], along −z.
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+
+    /// Number of cables.
+    pub fn m(&self) -> usize {
+        self.cables.len()
+    }
+
+    /// Degrees of freedom of the platform (6 or 3).
+    pub fn dof(&self) -> usize {
+        if self.platform.rigid {
+            6
+        } else {
+            3
+        }
+    }
+
+    /// A length scale of the robot [m] (largest distance of an exit point from the origin of
+    /// the exit-point cloud), used to make moments commensurate with forces.
+    pub fn length_scale(&self) -> f64 {
+        let c = self
+            .cables
+            .iter()
+            .fold(Vector3::zeros(), |acc, c| acc + c.exit_point)
+            / self.m() as f64;
+        self.cables
+            .iter()
+            .map(|k| (k.exit_point - c).norm())
+            .fold(0.0, f64::max)
+            .max(1e-3)
+    }
+}
+
+/// Rotation from a rotation vector (exact for all angles, stable near zero).
+pub fn exp_so3(phi: &Vector3<f64>) -> Rotation3<f64> {
+    UnitQuaternion::from_scaled_axis(*phi).to_rotation_matrix()
+}
+
+/// Rotation vector of a rotation (via the quaternion and `atan2`: stable near 0 and π).
+pub fn log_so3(r: &Rotation3<f64>) -> Vector3<f64> {
+    let q = UnitQuaternion::from_rotation_matrix(r);
+    let (w, v) = (q.w, q.imag());
+    let (w, v) = if w < 0.0 { (-w, -v) } else { (w, v) };
+    let s = v.norm();
+    if s < 1e-300 {
+        return 2.0 * v;
+    }
+    let angle = 2.0 * s.atan2(w);
+    v * (angle / s)
+}
+
+/// Platform pose: position of the reference point and orientation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Position of the reference point, world frame [m].
+    pub position: Vector3<f64>,
+    /// Orientation (platform to world).
+    pub rotation: Rotation3<f64>,
+}
+
+impl Pose {
+    /// Pose from a position and a rotation vector [rad].
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] naming `position` or `rotation` if not finite.
+    pub fn new(position: Vector3<f64>, rotation_vector: Vector3<f64>) -> Result<Self, CdprError> {
+        check_vec("position", &position)?;
+        check_vec("rotation", &rotation_vector)?;
+        Ok(Pose {
+            position,
+            rotation: exp_so3(&rotation_vector),
+        })
+    }
+
+    /// Rotation vector of the orientation [rad].
+    pub fn rotation_vector(&self) -> Vector3<f64> {
+        log_so3(&self.rotation)
+    }
+
+    /// Apply a small increment: `p += dp`, `R ← exp([dθ]×) R` (dθ about world axes).
+    pub fn increment(&self, dp: &Vector3<f64>, dtheta: &Vector3<f64>) -> Pose {
+        Pose {
+            position: self.position + dp,
+            rotation: exp_so3(dtheta) * self.rotation,
+        }
+    }
+
+    /// Pose error against `nominal`: (position difference, rotation vector of R Rdᵀ).
+    pub fn error(&self, nominal: &Pose) -> Vector6<f64> {
+        let dp = self.position - nominal.position;
+        let dr = log_so3(&(self.rotation * nominal.rotation.inverse()));
+        Vector6::new(dp[0], dp[1], dp[2], dr[0], dr[1], dr[2])
+    }
+}
+
+/// Skew-symmetric matrix `[v]×` (`[v]× w = v × w`).
+pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exp_log_round_trip_small_and_large_angles() {
+        for phi in [
+            Vector3::new(1e-12, -2e-12, 3e-13),
+            Vector3::new(0.3, -0.2, 0.1),
+            Vector3::new(0.0, 0.0, std::f64::consts::PI - 1e-9),
+            Vector3::new(1.0, 1.0, -1.0),
+        ] {
+            let back = log_so3(&exp_so3(&phi));
+            assert!(
+                (back - phi).norm() <= 1e-12 * phi.norm().max(1.0),
+                "{phi} -> {back}"
+            );
+        }
+    }
+
+    #[test]
+    fn pose_error_of_an_increment_is_the_increment() {
+        let p = Pose::new(Vector3::new(0.1, 0.2, 1.0), Vector3::new(0.2, -0.1, 0.3)).unwrap();
+        let dp = Vector3::new(1e-4, -2e-4, 3e-4);
+        let dt = Vector3::new(-1e-5, 2e-5, 1e-5);
+        let e = p.increment(&dp, &dt).error(&p);
+        assert!((e.fixed_rows::<3>(0) - dp).norm() < 1e-15);
+        assert!((e.fixed_rows::<3>(3) - dt).norm() < 1e-15);
+    }
+}

@@ -1,0 +1,821 @@
+//! Robot statics with sagging cables (physics notes §3): the inverse problem (pose + wrench →
+//! tensions and unstrained lengths, minimising Σ τ_B² within the tension bounds), the forward
+//! problem (unstrained lengths + wrench → equilibrium pose), for the elastic-catenary model and
+//! the classic straight massless-spring model.
+
+use crate::catenary::{solve_from, Cable, CablePlane, SolveOptions, State};
+use crate::error::CdprError;
+use crate::qp::{min_norm, QpError};
+use crate::robot::{Pose, Robot};
+use crate::stiffness::{cartesian, StiffnessModel};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector6};
+
+/// Cable model of a statics solve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    /// Elastic catenary (heavy, extensible cables).
+    Catenary,
+    /// Straight massless elastic cables (the classic CDPR model).
+    Spring,
+}
+
+/// External load on the platform, on top of its own weight.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Load {
+    /// Wrench (force [N], moment about the reference point [N m]), constant in the world frame.
+    pub wrench: Vector6<f64>,
+    /// Mass added at the platform's centre of mass [kg].
+    pub added_mass: f64,
+}
+
+impl Default for Load {
+    fn default() -> Self {
+        Load {
+            wrench: Vector6::zeros(),
+            added_mass: 0.0,
+        }
+    }
+}
+
+/// Tolerances of the robot-level solves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaticsOptions {
+    /// Maximum outer iterations (SQP steps or forward Newton steps).
+    pub max_iter: u32,
+    /// Equilibrium tolerance, relative to the platform weight (plus the load).
+    pub rtol: f64,
+    /// Options of the single-cable solves.
+    pub cable: SolveOptions,
+}
+
+impl Default for StaticsOptions {
+    fn default() -> Self {
+        StaticsOptions {
+            max_iter: 100,
+            rtol: 1e-12,
+            cable: SolveOptions::default(),
+        }
+    }
+}
+
+/// One cable at a statics solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CableStatics {
+    /// The cable plane at this pose.
+    pub plane: CablePlane,
+    /// Lever arm `r_i = R b_i` [m].
+    pub lever: Vector3<f64>,
+    /// Horizontal force of the platform on the cable at B, in the cable plane [N].
+    pub fx: f64,
+    /// Vertical force of the platform on the cable at B [N].
+    pub fz: f64,
+    /// Unstrained length [m].
+    pub l0: f64,
+    /// Tension at the platform [N].
+    pub tension_platform: f64,
+    /// Tension at the exit point [N].
+    pub tension_exit: f64,
+    /// Axial rigidity [N] and weight per length [N/m] of the cable.
+    pub ea: f64,
+    /// Weight per unstrained length [N/m].
+    pub weight: f64,
+    /// Chord length |B − A| [m].
+    pub chord: f64,
+    /// True when a straight cable would be slack (spring model: chord shorter than `l0`).
+    pub slack: bool,
+}
+
+impl CableStatics {
+    /// World-frame force applied by the cable **on the platform** [N].
+    pub fn force_on_platform(&self) -> Vector3<f64> {
+        -self.plane.to_world(self.fx, self.fz)
+    }
+
+    /// The catenary state of this cable (no solve: an evaluation of the stored forces).
+    ///
+    /// # Errors
+    /// As [`State::new`].
+    pub fn state(&self) -> Result<State, CdprError> {
+        State::new(
+            self.fx,
+            self.fz,
+            &Cable::new(self.l0, self.weight, self.ea)?,
+        )
+    }
+
+    /// Unit chord direction from A to B.
+    pub fn chord_direction(&self) -> Vector3<f64> {
+        self.plane.to_world(self.plane.x, self.plane.z) / self.chord
+    }
+}
+
+/// Result of a statics solve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Statics {
+    /// Platform pose.
+    pub pose: Pose,
+    /// Model used.
+    pub model: Model,
+    /// The load on top of the platform weight.
+    pub load: Load,
+    /// Per-cable results.
+    pub cables: Vec<CableStatics>,
+    /// Equilibrium residual: norm of (force [N], moment / length scale [N]).
+    pub residual: f64,
+    /// Outer iterations.
+    pub iterations: u32,
+    /// Indices of cables at `tension_min` (inverse problem).
+    pub at_min: Vec<usize>,
+    /// Indices of cables at `tension_max` (inverse problem).
+    pub at_max: Vec<usize>,
+}
+
+/// Per-cable geometry at a pose.
+struct Geometry {
+    plane: CablePlane,
+    lever: Vector3<f64>,
+    chord: f64,
+    dir: Vector3<f64>,
+}
+
+fn geometry(robot: &Robot, pose: &Pose) -> Result<Vec<Geometry>, CdprError> {
+    robot
+        .cables()
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let lever = pose.rotation * c.attachment;
+            let b = pose.position + lever;
+            let plane = CablePlane::new(&c.exit_point, &b)
+                .map_err(|e| e.in_field(&format!("cables[{i}].")))?;
+            let d = b - c.exit_point;
+            let chord = d.norm();
+            Ok(Geometry {
+                plane,
+                lever,
+                chord,
+                dir: d / chord,
+            })
+        })
+        .collect()
+}
+
+/// Gravity force on the platform (with the added mass) and the world COM lever `c = R c_p`.
+fn gravity(robot: &Robot, pose: &Pose, load: &Load) -> (Vector3<f64>, Vector3<f64>) {
+    let pf = robot.platform();
+    let fg = Vector3::new(0.0, 0.0, -(pf.mass + load.added_mass) * robot.gravity());
+    let c = if pf.rigid {
+        pose.rotation * pf.com
+    } else {
+        Vector3::zeros()
+    };
+    (fg, c)
+}
+
+/// External wrench: weight at the COM plus the load wrench (moments about p).
+fn external_wrench(robot: &Robot, pose: &Pose, load: &Load) -> Vector6<f64> {
+    let (fg, c) = gravity(robot, pose, load);
+    let f = fg + load.wrench.fixed_rows::<3>(0);
+    let m = c.cross(&fg) + load.wrench.fixed_rows::<3>(3);
+    Vector6::new(f[0], f[1], f[2], m[0], m[1], m[2])
+}
+
+/// Sum of the cable wrenches and the external wrench (zero at equilibrium).
+fn wrench_residual(cables: &[CableStatics], ext: &Vector6<f64>) -> Vector6<f64> {
+    let mut r = *ext;
+    for c in cables {
+        let f = c.force_on_platform();
+        let m = c.lever.cross(&f);
+        r += Vector6::new(f[0], f[1], f[2], m[0], m[1], m[2]);
+    }
+    r
+}
+
+fn residual_norm(robot: &Robot, r: &Vector6<f64>) -> f64 {
+    let l = robot.length_scale();
+    if robot.platform().rigid {
+        (r.fixed_rows::<3>(0).norm_squared() + (r.fixed_rows::<3>(3) / l).norm_squared()).sqrt()
+    } else {
+        r.fixed_rows::<3>(0).norm()
+    }
+}
+
+fn weight_scale(robot: &Robot, load: &Load) -> f64 {
+    ((robot.platform().mass + load.added_mass) * robot.gravity())
+        .max(load.wrench.fixed_rows::<3>(0).norm())
+        .max(load.wrench.fixed_rows::<3>(3).norm() / robot.length_scale())
+        .max(1e-9)
+}
+
+/// A point of one cable's force curve at platform tension τ: the catenary state and the
+/// tangent `d(fx, fz, l0)/dτ` along the curve (span fixed).
+#[derive(Clone, Copy, Debug)]
+struct CurvePoint {
+    state: State,
+    tangent: Vector3<f64>,
+}
+
+/// Solve `(fx, fz, l0)` with B at the span of `plane` and tension `tau` at B (3×3 Newton).
+fn curve_point(
+    plane: &CablePlane,
+    weight: f64,
+    ea: f64,
+    tau: f64,
+    start: Option<(f64, f64, f64)>,
+    opts: &SolveOptions,
+) -> Result<CurvePoint, CdprError> {
+    let (x, z) = (plane.x, plane.z);
+    let chord = x.hypot(z);
+    let slack = || CdprError::Slack {
+        context: format!(
+            "no cable length gives tension {tau} N at this pose (span {chord} m, weight \
+             {weight} N/m): below the lowest tension of the catenary"
+        ),
+    };
+    if x == 0.0 {
+        // Vertical: fx = 0, fz = ±τ, l0 from z = σ l0 + l0 (2 fz − w l0)/(2 EA).
+        let sigma = z.signum();
+        let fz = sigma * tau;
+        let mut l0 = chord / (1.0 + tau / ea);
+        for _ in 0..50 {
+            let g = sigma * l0 + l0 * (2.0 * fz - weight * l0) / (2.0 * ea) - z;
+            let dg = sigma + (fz - weight * l0) / ea;
+            let step = g / dg;
+            l0 -= step;
+            if step.abs() <= 1e-15 * chord {
+                break;
+            }
+        }
+        let state = State::new(0.0, fz, &Cable::new(l0, weight, ea)?).map_err(|_| slack())?;
+        let c = state.flexibility();
+        let db = state.dendpoint_dl0();
+        let dl0 = -c[(1, 1)] * sigma / db[1];
+        return Ok(CurvePoint {
+            state,
+            tangent: Vector3::new(0.0, sigma, dl0),
+        });
+    }
+    let (mut fx, mut fz, mut l0) = match start {
+        Some(s) => s,
+        None => {
+            let l0 = (chord / (1.0 + tau / ea)).max(1e-9 * chord);
+            let sol = solve_from(x, z, &Cable::new(l0, weight, ea)?, opts, None)?;
+            (sol.state.fx, sol.state.fz, l0)
+        }
+    };
+    let eval = |fx: f64, fz: f64, l0: f64| -> Option<(State, Vector3<f64>)> {
+        if !(fx > 0.0 && l0 > 0.0 && fx.is_finite() && fz.is_finite() && l0.is_finite()) {
+            return None;
+        }
+        let s = State::new(fx, fz, &Cable::new(l0, weight, ea).ok()?).ok()?;
+        let e = s.endpoint();
+        Some((s, Vector3::new(e[0] - x, e[1] - z, s.tau_b - tau)))
+    };
+    let norm = |r: &Vector3<f64>| (r[0].hypot(r[1]) / chord).hypot(r[2] / tau);
+    let (mut st, mut r) = eval(fx, fz, l0).ok_or_else(slack)?;
+    let mut rn = norm(&r);
+    let floor = 16.0 * f64::EPSILON * (1.0 + st.cable.l0 / chord);
+    let jac = |s: &State| {
+        let c = s.flexibility();
+        let db = s.dendpoint_dl0();
+        Matrix3::new(
+            c[(0, 0)],
+            c[(0, 1)],
+            db[0],
+            c[(1, 0)],
+            c[(1, 1)],
+            db[1],
+            s.fx / s.tau_b,
+            s.fz / s.tau_b,
+            0.0,
+        )
+    };
+    let mut converged = rn <= floor;
+    for _ in 0..opts.max_iter {
+        if converged {
+            break;
+        }
+        let step = jac(&st).lu().solve(&(-r)).ok_or_else(slack)?;
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..40 {
+            if let Some((s, rt)) = eval(
+                fx + alpha * step[0],
+                fz + alpha * step[1],
+                l0 + alpha * step[2],
+            ) {
+                let rtn = norm(&rt);
+                if rtn < rn || rtn <= floor {
+                    accepted = Some((s, rt, rtn));
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        let Some((s, rt, rtn)) = accepted else {
+            break;
+        };
+        let small_step =
+            alpha * step[0].hypot(step[1]) <= 1e-12 * tau && alpha * step[2].abs() <= 1e-13 * chord;
+        st = s;
+        r = rt;
+        rn = rtn;
+        fx = s.fx;
+        fz = s.fz;
+        l0 = s.cable.l0;
+        converged = rn <= floor || (rn <= 1e-13 && small_step);
+    }
+    if !converged && rn > 1e-12 {
+        // The requested tension lies below the lowest this cable can have here, or Newton
+        // failed: say so, never return an inexact point.
+        return Err(slack());
+    }
+    let tangent = jac(&st)
+        .lu()
+        .solve(&Vector3::new(0.0, 0.0, 1.0))
+        .ok_or_else(slack)?;
+    Ok(CurvePoint { state: st, tangent })
+}
+
+fn qp_error(robot: &Robot, e: QpError, nineq_min: usize) -> CdprError {
+    let name = |j: usize| {
+        if j < nineq_min {
+            format!(
+                "cable {j} at tension_min = {} N",
+                robot.cables()[j].tension_min
+            )
+        } else {
+            let i = j - nineq_min;
+            format!(
+                "cable {i} at tension_max = {} N",
+                robot.cables()[i].tension_max
+            )
+        }
+    };
+    match e {
+        QpError::Infeasible { violated, active } => {
+            let act: Vec<String> = active.iter().map(|&j| name(j)).collect();
+            CdprError::Infeasible {
+                context: format!(
+                    "no tension distribution within the bounds: {} cannot be met{}",
+                    name(violated).replace(" at ", " reaching "),
+                    if act.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" with {}", act.join(", "))
+                    }
+                ),
+            }
+        }
+        QpError::Equalities => CdprError::Infeasible {
+            context: "the cables cannot balance the wrench at this pose (the wrench matrix is \
+                      rank deficient or the wrench lies outside its range)"
+                .into(),
+        },
+        QpError::IterationLimit => CdprError::NotConverged {
+            what: "tension-distribution QP".into(),
+            iterations: 0,
+            residual: f64::NAN,
+        },
+    }
+}
+
+/// Split a tension QP solution's active set into cables at their min / max bounds.
+fn active_bounds(active: &[usize], m: usize) -> (Vec<usize>, Vec<usize>) {
+    let mut lo: Vec<usize> = active.iter().copied().filter(|&j| j < m).collect();
+    let mut hi: Vec<usize> = active
+        .iter()
+        .copied()
+        .filter(|&j| j >= m)
+        .map(|j| j - m)
+        .collect();
+    lo.sort_unstable();
+    hi.sort_unstable();
+    (lo, hi)
+}
+
+/// Tensions, and the cables at their lower and upper bounds.
+type TensionQp = (DVector<f64>, Vec<usize>, Vec<usize>);
+
+/// The tension QP: `min |τ|²` s.t. `A τ = b`, `τ ≥ τ_min`, `s_i τ_i ≤ t_i` (linearised
+/// `τ_A ≤ τ_max`). Moment rows are divided by the robot's length scale.
+fn tension_qp(
+    robot: &Robot,
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    hi_slope: &[f64],
+    hi_rhs: &[f64],
+) -> Result<TensionQp, CdprError> {
+    let m = robot.m();
+    let c = DMatrix::from_fn(2 * m, m, |j, i| {
+        if j < m {
+            if i == j {
+                1.0
+            } else {
+                0.0
+            }
+        } else if i == j - m {
+            -hi_slope[i]
+        } else {
+            0.0
+        }
+    });
+    let d = DVector::from_fn(2 * m, |j, _| {
+        if j < m {
+            robot.cables()[j].tension_min
+        } else {
+            -hi_rhs[j - m]
+        }
+    });
+    // Drop the rows of infinite upper bounds.
+    let keep: Vec<usize> = (0..2 * m).filter(|&j| d[j].is_finite()).collect();
+    let c = c.select_rows(keep.iter());
+    let d = d.select_rows(keep.iter());
+    let sol = min_norm(a, b, &c, &d).map_err(|e| {
+        let e = match e {
+            QpError::Infeasible { violated, active } => QpError::Infeasible {
+                violated: keep[violated],
+                active: active.iter().map(|&j| keep[j]).collect(),
+            },
+            other => other,
+        };
+        qp_error(robot, e, m)
+    })?;
+    let active: Vec<usize> = sol.active.iter().map(|&j| keep[j]).collect();
+    let (lo, hi) = active_bounds(&active, m);
+    Ok((sol.y, lo, hi))
+}
+
+/// Rows of the wrench equations: force rows and (rigid) moment rows scaled by 1/L.
+fn wrench_rows(robot: &Robot) -> usize {
+    robot.dof()
+}
+
+fn column(robot: &Robot, f: &Vector3<f64>, lever: &Vector3<f64>) -> DVector<f64> {
+    let l = robot.length_scale();
+    if robot.platform().rigid {
+        let m = lever.cross(f) / l;
+        DVector::from_vec(vec![f[0], f[1], f[2], m[0], m[1], m[2]])
+    } else {
+        DVector::from_vec(vec![f[0], f[1], f[2]])
+    }
+}
+
+fn scaled_wrench(robot: &Robot, w: &Vector6<f64>) -> DVector<f64> {
+    let l = robot.length_scale();
+    if robot.platform().rigid {
+        DVector::from_vec(vec![w[0], w[1], w[2], w[3] / l, w[4] / l, w[5] / l])
+    } else {
+        DVector::from_vec(vec![w[0], w[1], w[2]])
+    }
+}
+
+fn straight_cable(
+    g: &Geometry,
+    c: &crate::robot::RobotCable,
+    tau: f64,
+    l0: f64,
+    slack: bool,
+) -> CableStatics {
+    CableStatics {
+        plane: g.plane,
+        lever: g.lever,
+        fx: tau * g.plane.x / g.chord,
+        fz: tau * g.plane.z / g.chord,
+        l0,
+        tension_platform: tau,
+        tension_exit: tau,
+        ea: c.ea,
+        weight: c.weight,
+        chord: g.chord,
+        slack,
+    }
+}
+
+fn catenary_cable(g: &Geometry, s: &State) -> CableStatics {
+    CableStatics {
+        plane: g.plane,
+        lever: g.lever,
+        fx: s.fx,
+        fz: s.fz,
+        l0: s.cable.l0,
+        tension_platform: s.tau_b,
+        tension_exit: s.tau_a,
+        ea: s.cable.ea,
+        weight: s.cable.weight,
+        chord: g.chord,
+        slack: false,
+    }
+}
+
+/// Inverse statics: tensions and unstrained lengths holding the platform at `pose` under its
+/// weight and `load`, minimising Σ τ_B² with `τ_min ≤ τ_B` and `τ_A ≤ τ_max`.
+///
+/// Spring model: one QP on the straight-cable wrench matrix, `l0 = l/(1 + τ/EA)`. Catenary
+/// model: from that start, sequential QPs on the force curves `τ ↦ (fx, fz, l0)` of the cables
+/// (each point an exact catenary solve), to a KKT point of the sag-aware problem.
+///
+/// # Errors
+/// [`CdprError::Infeasible`] naming the cables and bounds, [`CdprError::InvalidInput`] for a
+/// pose with a coincident attachment, [`CdprError::Slack`] or [`CdprError::NotConverged`].
+pub fn inverse(
+    robot: &Robot,
+    pose: &Pose,
+    model: Model,
+    load: &Load,
+    opts: &StaticsOptions,
+) -> Result<Statics, CdprError> {
+    let geo = geometry(robot, pose)?;
+    let m = robot.m();
+    let ext = external_wrench(robot, pose, load);
+    let b = -scaled_wrench(robot, &ext);
+    let rows = wrench_rows(robot);
+    // Straight-cable QP.
+    let mut a = DMatrix::zeros(rows, m);
+    for (i, g) in geo.iter().enumerate() {
+        a.set_column(i, &column(robot, &(-g.dir), &g.lever));
+    }
+    let tmax: Vec<f64> = robot.cables().iter().map(|c| c.tension_max).collect();
+    let (tau0, lo0, hi0) = tension_qp(robot, &a, &b, &vec![1.0; m], &tmax)?;
+    if model == Model::Spring {
+        let cables: Vec<CableStatics> = geo
+            .iter()
+            .zip(robot.cables())
+            .zip(tau0.iter())
+            .map(|((g, c), &t)| straight_cable(g, c, t, g.chord / (1.0 + t / c.ea), false))
+            .collect();
+        let residual = residual_norm(robot, &wrench_residual(&cables, &ext));
+        return Ok(Statics {
+            pose: *pose,
+            model,
+            load: *load,
+            cables,
+            residual,
+            iterations: 1,
+            at_min: lo0,
+            at_max: hi0,
+        });
+    }
+    // Sag-aware sequential QP.
+    let scale = weight_scale(robot, load);
+    let curve = |i: usize, tau: f64, start: Option<(f64, f64, f64)>| {
+        let c = &robot.cables()[i];
+        curve_point(&geo[i].plane, c.weight, c.ea, tau, start, &opts.cable)
+            .map_err(|e| e.in_field(&format!("cables[{i}].")))
+    };
+    let mut tau = tau0.clone();
+    for (i, c) in robot.cables().iter().enumerate() {
+        tau[i] = tau[i].max(c.tension_min);
+    }
+    let mut pts: Vec<CurvePoint> = Vec::with_capacity(m);
+    for i in 0..m {
+        pts.push(curve(i, tau[i], None)?);
+    }
+    let mut iterations = 0;
+    let mut bounds = (Vec::new(), Vec::new());
+    let mut converged = false;
+    while iterations < opts.max_iter {
+        iterations += 1;
+        // Linearise the cable wrenches along their force curves.
+        let mut a = DMatrix::zeros(rows, m);
+        let mut bl = b.clone();
+        let mut slope = vec![1.0; m];
+        let mut rhs = vec![f64::INFINITY; m];
+        for i in 0..m {
+            let (s, t) = (&pts[i].state, &pts[i].tangent);
+            let g = &geo[i];
+            let f = -g.plane.to_world(s.fx, s.fz);
+            let df = -g.plane.to_world(t[0], t[1]);
+            let col = column(robot, &df, &g.lever);
+            bl -= column(robot, &f, &g.lever) - &col * tau[i];
+            a.set_column(i, &col);
+            let dfa = t[1] - s.cable.weight * t[2];
+            let dta = (s.fx * t[0] + s.fa * dfa) / s.tau_a;
+            let c = &robot.cables()[i];
+            if c.tension_max.is_finite() {
+                slope[i] = dta;
+                rhs[i] = c.tension_max - s.tau_a + dta * tau[i];
+            }
+        }
+        let (y, lo, hi) = tension_qp(robot, &a, &bl, &slope, &rhs)?;
+        bounds = (lo, hi);
+        // Step along y − τ, halving while a curve point cannot be solved.
+        let dir = &y - &tau;
+        let mut alpha = 1.0;
+        let mut new_pts = None;
+        for _ in 0..30 {
+            let trial: Result<Vec<CurvePoint>, CdprError> = (0..m)
+                .map(|i| {
+                    let s = &pts[i].state;
+                    let t = tau[i] + alpha * dir[i];
+                    let d = t - tau[i];
+                    let start = (
+                        s.fx + d * pts[i].tangent[0],
+                        s.fz + d * pts[i].tangent[1],
+                        s.cable.l0 + d * pts[i].tangent[2],
+                    );
+                    curve(i, t, Some(start)).or_else(|_| curve(i, t, None))
+                })
+                .collect();
+            match trial {
+                Ok(p) => {
+                    new_pts = Some(p);
+                    break;
+                }
+                Err(e) if alpha < 1e-6 => return Err(e),
+                Err(_) => alpha *= 0.5,
+            }
+        }
+        let Some(p) = new_pts else {
+            break;
+        };
+        pts = p;
+        tau += &dir * alpha;
+        let cables: Vec<CableStatics> = (0..m)
+            .map(|i| catenary_cable(&geo[i], &pts[i].state))
+            .collect();
+        let res = residual_norm(robot, &wrench_residual(&cables, &ext));
+        let step = alpha * dir.amax();
+        if res <= opts.rtol * scale && step <= 1e-10 * tau.amax().max(scale) {
+            converged = true;
+            break;
+        }
+    }
+    let cables: Vec<CableStatics> = (0..m)
+        .map(|i| catenary_cable(&geo[i], &pts[i].state))
+        .collect();
+    let residual = residual_norm(robot, &wrench_residual(&cables, &ext));
+    if !converged && residual > 1e3 * opts.rtol * scale {
+        return Err(CdprError::NotConverged {
+            what: "sag-aware inverse statics".into(),
+            iterations,
+            residual: residual / scale,
+        });
+    }
+    Ok(Statics {
+        pose: *pose,
+        model,
+        load: *load,
+        cables,
+        residual,
+        iterations,
+        at_min: bounds.0,
+        at_max: bounds.1,
+    })
+}
+
+/// Evaluate the cables at `pose` for fixed unstrained lengths (forward problem, one pose).
+fn cables_at(
+    robot: &Robot,
+    pose: &Pose,
+    l0: &[f64],
+    model: Model,
+    starts: Option<&[CableStatics]>,
+    opts: &SolveOptions,
+) -> Result<Vec<CableStatics>, CdprError> {
+    let geo = geometry(robot, pose)?;
+    geo.iter()
+        .zip(robot.cables())
+        .enumerate()
+        .map(|(i, (g, c))| match model {
+            Model::Spring => {
+                let strain = g.chord / l0[i] - 1.0;
+                let tau = (c.ea * strain).max(0.0);
+                Ok(straight_cable(g, c, tau, l0[i], strain <= 0.0))
+            }
+            Model::Catenary => {
+                let cable = Cable::new(l0[i], c.weight, c.ea)
+                    .map_err(|e| e.in_field(&format!("cables[{i}].")))?;
+                let start = starts.map(|s| (s[i].fx, s[i].fz));
+                let sol = solve_from(g.plane.x, g.plane.z, &cable, opts, start)
+                    .or_else(|_| solve_from(g.plane.x, g.plane.z, &cable, opts, None))
+                    .map_err(|e| e.in_field(&format!("cables[{i}].")))?;
+                Ok(catenary_cable(g, &sol.state))
+            }
+        })
+        .collect()
+}
+
+/// Forward statics: the equilibrium pose for unstrained lengths `l0` under the platform weight
+/// and `load`, by Newton on the wrench balance with the Cartesian stiffness as exact Jacobian
+/// (rotations composed on SO(3)), from `initial`.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] for a bad `l0`, [`CdprError::NotConverged`] with diagnostics,
+/// or a cable error naming the cable.
+pub fn forward(
+    robot: &Robot,
+    l0: &[f64],
+    model: Model,
+    load: &Load,
+    initial: &Pose,
+    opts: &StaticsOptions,
+) -> Result<Statics, CdprError> {
+    if l0.len() != robot.m() {
+        return Err(CdprError::invalid(
+            "unstrained_lengths",
+            l0.len() as f64,
+            format!("expected {} lengths", robot.m()),
+        ));
+    }
+    for (i, &l) in l0.iter().enumerate() {
+        crate::error::check_positive(&format!("unstrained_lengths[{i}]"), l)?;
+    }
+    let dof = robot.dof();
+    let scale = weight_scale(robot, load);
+    let stiff_model = match model {
+        Model::Catenary => StiffnessModel::Catenary,
+        Model::Spring => StiffnessModel::SpringGeometric,
+    };
+    let mut pose = *initial;
+    let mut cables = cables_at(robot, &pose, l0, model, None, &opts.cable)?;
+    let mut ext = external_wrench(robot, &pose, load);
+    let mut r = wrench_residual(&cables, &ext);
+    let mut rn = residual_norm(robot, &r);
+    let mut iterations = 0;
+    let mut converged = rn <= opts.rtol * scale;
+    while !converged && iterations < opts.max_iter {
+        iterations += 1;
+        let st = Statics {
+            pose,
+            model,
+            load: *load,
+            cables: cables.clone(),
+            residual: rn,
+            iterations,
+            at_min: vec![],
+            at_max: vec![],
+        };
+        let k = cartesian(robot, &st, stiff_model)?;
+        let rhs = DVector::from_iterator(dof, r.iter().take(dof).copied());
+        let Some(dx) = k.clone().lu().solve(&rhs) else {
+            return Err(CdprError::NotConverged {
+                what: "forward statics (singular stiffness)".into(),
+                iterations,
+                residual: rn / scale,
+            });
+        };
+        let (dp, dt) = if dof == 6 {
+            (
+                Vector3::new(dx[0], dx[1], dx[2]),
+                Vector3::new(dx[3], dx[4], dx[5]),
+            )
+        } else {
+            (Vector3::new(dx[0], dx[1], dx[2]), Vector3::zeros())
+        };
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..40 {
+            let trial = pose.increment(&(dp * alpha), &(dt * alpha));
+            if let Ok(c) = cables_at(robot, &trial, l0, model, Some(&cables), &opts.cable) {
+                let e = external_wrench(robot, &trial, load);
+                let rt = wrench_residual(&c, &e);
+                let rtn = residual_norm(robot, &rt);
+                if rtn < rn || rtn <= opts.rtol * scale {
+                    accepted = Some((trial, c, e, rt, rtn));
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        let Some((p, c, e, rt, rtn)) = accepted else {
+            break;
+        };
+        let step = alpha * (dp.norm() + dt.norm() * robot.length_scale());
+        pose = p;
+        cables = c;
+        ext = e;
+        r = rt;
+        rn = rtn;
+        converged = rn <= opts.rtol * scale
+            || (step <= 1e-14 * robot.length_scale() && rn <= 1e3 * opts.rtol * scale);
+    }
+    let _ = ext;
+    if !converged {
+        return Err(CdprError::NotConverged {
+            what: "forward statics".into(),
+            iterations,
+            residual: rn / scale,
+        });
+    }
+    Ok(Statics {
+        pose,
+        model,
+        load: *load,
+        cables,
+        residual: rn,
+        iterations,
+        at_min: vec![],
+        at_max: vec![],
+    })
+}
+
+/// The gravity force (with the added mass) and world COM lever of a statics result.
+pub fn gravity_of(robot: &Robot, st: &Statics) -> (Vector3<f64>, Vector3<f64>) {
+    gravity(robot, &st.pose, &st.load)
+}
+
+/// Equilibrium residual vector (force, moment about p) of a statics result.
+pub fn residual_vector(robot: &Robot, st: &Statics) -> Vector6<f64> {
+    wrench_residual(&st.cables, &external_wrench(robot, &st.pose, &st.load))
+}

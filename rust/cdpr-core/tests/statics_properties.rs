@@ -1,0 +1,279 @@
+//! Robot-level checks of the statics and the stiffness (physics notes §6 item 4) on the
+//! example robots R8 and CoGiRo.
+use cdpr_core::robot::{Platform, Pose, Robot, RobotCable};
+use cdpr_core::statics::{forward, inverse, residual_vector, Load, Model, StaticsOptions};
+use cdpr_core::stiffness::{cartesian, StiffnessModel};
+use cdpr_core::CdprError;
+use nalgebra::{Matrix3, Vector3, Vector6};
+
+fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
+    Vector3::new(x, y, z)
+}
+
+fn r8(rho: f64) -> Robot {
+    let a = [
+        v(-2.0, -1.8, 3.0),
+        v(-1.8, -2.0, 3.0),
+        v(1.8, -2.0, 3.0),
+        v(2.0, -1.8, 3.0),
+        v(2.0, 1.8, 3.0),
+        v(1.8, 2.0, 3.0),
+        v(-1.8, 2.0, 3.0),
+        v(-2.0, 1.8, 3.0),
+    ];
+    let h = 0.15;
+    let b = [
+        v(-h, -h, h),
+        v(-h, -h, -h),
+        v(h, -h, -h),
+        v(h, -h, h),
+        v(h, h, h),
+        v(h, h, -h),
+        v(-h, h, -h),
+        v(-h, h, h),
+    ];
+    let cables = a
+        .iter()
+        .zip(b.iter())
+        .map(|(a, b)| RobotCable {
+            exit_point: *a,
+            attachment: *b,
+            weight: rho * 9.81,
+            ea: 1e5,
+            tension_min: 1.0,
+            tension_max: 1e4,
+        })
+        .collect();
+    let platform = Platform {
+        rigid: true,
+        mass: 10.0,
+        com: Vector3::zeros(),
+        inertia: Matrix3::identity() * 0.15,
+    };
+    Robot::new(cables, platform, 9.81).unwrap()
+}
+
+fn cogiro() -> Robot {
+    let a = [
+        v(-7.1775, -5.4361, 5.3911),
+        v(-7.4594, -5.1504, 5.3999),
+        v(-7.3911, 5.1940, 5.3976),
+        v(-7.1026, 5.4753, 5.4094),
+        v(7.2398, 5.3759, 5.4093),
+        v(7.5208, 5.0851, 5.4200),
+        v(7.4461, -5.2539, 5.3874),
+        v(7.1608, -5.5342, 5.3973),
+    ];
+    let b = [
+        v(0.5032, -0.4928, 0.0),
+        v(-0.5097, 0.3508, 0.9976),
+        v(-0.5032, -0.2700, 0.0),
+        v(0.4960, 0.3561, 0.9996),
+        v(-0.5032, 0.4928, 0.0),
+        v(0.4998, -0.3404, 0.9991),
+        v(0.5021, 0.2750, -0.0007),
+        v(-0.5045, -0.3463, 0.9976),
+    ];
+    let cables = a
+        .iter()
+        .zip(b.iter())
+        .map(|(a, b)| RobotCable {
+            exit_point: *a,
+            attachment: *b,
+            weight: 0.064 * 9.81,
+            ea: 100e9 * 8.2051e-6,
+            tension_min: 100.0,
+            tension_max: 5000.0,
+        })
+        .collect();
+    let platform = Platform {
+        rigid: true,
+        mass: 91.058,
+        com: v(-0.034, -0.013, 0.264),
+        inertia: Matrix3::new(
+            36.598, -0.453, 3.012, -0.453, 35.982, -1.539, 3.012, -1.539, 25.439,
+        ),
+    };
+    Robot::new(cables, platform, 9.81).unwrap()
+}
+
+fn pose(x: f64, y: f64, z: f64, rx: f64, ry: f64, rz: f64) -> Pose {
+    Pose::new(v(x, y, z), v(rx, ry, rz)).unwrap()
+}
+
+fn opts() -> StaticsOptions {
+    StaticsOptions::default()
+}
+
+#[test]
+fn inverse_solutions_are_in_equilibrium_and_round_trip_through_forward() {
+    for (robot, poses) in [
+        (
+            r8(0.1),
+            vec![
+                pose(0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
+                pose(0.5, -0.3, 1.4, 0.05, -0.03, 0.01),
+            ],
+        ),
+        (
+            cogiro(),
+            vec![
+                pose(0.0, 0.0, 2.0, 0.0, 0.0, 0.0),
+                pose(2.0, 1.0, 1.5, 0.0, 0.0, 0.02),
+            ],
+        ),
+    ] {
+        let weight = robot.platform().mass * 9.81;
+        for p in poses {
+            let st = inverse(&robot, &p, Model::Catenary, &Load::default(), &opts()).unwrap();
+            let r = residual_vector(&robot, &st);
+            assert!(r.norm() <= 1e-9 * weight, "residual {} for {p:?}", r.norm());
+            for (c, spec) in st.cables.iter().zip(robot.cables()) {
+                assert!(c.tension_platform >= spec.tension_min * (1.0 - 1e-9));
+                assert!(c.tension_exit <= spec.tension_max * (1.0 + 1e-9));
+            }
+            let l0: Vec<f64> = st.cables.iter().map(|c| c.l0).collect();
+            // Forward from a perturbed pose returns to the nominal one.
+            let start = p.increment(&v(0.01, -0.02, 0.015), &v(0.01, 0.0, -0.01));
+            let fw = forward(
+                &robot,
+                &l0,
+                Model::Catenary,
+                &Load::default(),
+                &start,
+                &opts(),
+            )
+            .unwrap();
+            let e = fw.pose.error(&p);
+            assert!(e.fixed_rows::<3>(0).norm() <= 1e-9, "position error {e}");
+            assert!(e.fixed_rows::<3>(3).norm() <= 1e-9, "rotation error {e}");
+        }
+    }
+}
+
+#[test]
+fn catenary_stiffness_is_symmetric_and_matches_forward_differences() {
+    let robot = r8(0.1);
+    let p = pose(0.3, 0.2, 1.2, 0.02, -0.04, 0.0);
+    let st = inverse(&robot, &p, Model::Catenary, &Load::default(), &opts()).unwrap();
+    let k = cartesian(&robot, &st, StiffnessModel::Catenary).unwrap();
+    let asym = (&k - k.transpose()).amax() / k.amax();
+    assert!(asym <= 1e-9, "asymmetry {asym:e}");
+    assert!(
+        k.clone().symmetric_eigenvalues().min() > 0.0,
+        "not positive definite"
+    );
+    // Central differences of the forward problem: the pose change under a small wrench δw
+    // is K⁻¹ δw.
+    let l0: Vec<f64> = st.cables.iter().map(|c| c.l0).collect();
+    let kinv = k.clone().try_inverse().unwrap();
+    for j in 0..6 {
+        // 4th-order central differences, step 1e-3 of the weight (moments: × 0.3 m).
+        let h = if j < 3 {
+            1e-3 * 98.1
+        } else {
+            1e-3 * 98.1 * 0.3
+        };
+        let at = |s: f64| {
+            let mut dw = Vector6::zeros();
+            dw[j] = s * h;
+            let load = Load {
+                wrench: dw,
+                added_mass: 0.0,
+            };
+            forward(&robot, &l0, Model::Catenary, &load, &p, &opts())
+                .unwrap()
+                .pose
+                .error(&p)
+        };
+        let dx = (at(-2.0) - at(-1.0) * 8.0 + at(1.0) * 8.0 - at(2.0)) / (12.0 * h);
+        let expect = kinv.column(j);
+        let err = (dx - expect).norm() / expect.norm();
+        // Truncation ~(h/W)⁴ ≈ 1e-12 of the load-dependence, round-off: the forward solves'
+        // residual 1e-12 W over the step 1e-3 W.
+        assert!(err <= 1e-7, "column {j}: relative error {err:e}");
+    }
+}
+
+#[test]
+fn light_cables_tend_to_the_spring_geometric_model() {
+    let p = pose(0.2, -0.1, 1.1, 0.0, 0.03, 0.0);
+    let heavy = r8(0.1);
+    let light = r8(1e-7);
+    let st = inverse(&light, &p, Model::Catenary, &Load::default(), &opts()).unwrap();
+    let kc = cartesian(&light, &st, StiffnessModel::Catenary).unwrap();
+    let kg = cartesian(&light, &st, StiffnessModel::SpringGeometric).unwrap();
+    let rel = (&kc - &kg).amax() / kg.amax();
+    assert!(
+        rel <= 1e-5,
+        "light cables: catenary vs spring-geometric {rel:e}"
+    );
+    let sp = inverse(&light, &p, Model::Spring, &Load::default(), &opts()).unwrap();
+    for (a, b) in st.cables.iter().zip(&sp.cables) {
+        assert!((a.tension_platform - b.tension_platform).abs() <= 1e-5 * b.tension_platform);
+        assert!((a.l0 - b.l0).abs() <= 1e-9 * b.l0);
+    }
+    // Heavy cables: the sag makes the catenary robot markedly softer.
+    let st = inverse(&heavy, &p, Model::Catenary, &Load::default(), &opts()).unwrap();
+    let kc = cartesian(&heavy, &st, StiffnessModel::Catenary).unwrap();
+    let ks = cartesian(&heavy, &st, StiffnessModel::Spring).unwrap();
+    assert!(
+        kc[(2, 2)] < 0.9 * ks[(2, 2)],
+        "{} vs {}",
+        kc[(2, 2)],
+        ks[(2, 2)]
+    );
+}
+
+#[test]
+fn infeasible_pose_names_the_bounds() {
+    let mut robot = r8(0.1);
+    // Far outside the exit-point footprint the suspended robot cannot hold the platform.
+    let p = pose(5.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+    match inverse(&robot, &p, Model::Catenary, &Load::default(), &opts()) {
+        Err(CdprError::Infeasible { context }) => assert!(context.contains("cable"), "{context}"),
+        other => panic!("expected infeasible, got {other:?}"),
+    }
+    // A tension_min the weight cannot reach on all cables is active on some.
+    let cables: Vec<RobotCable> = robot
+        .cables()
+        .iter()
+        .map(|c| RobotCable {
+            tension_min: 15.0,
+            ..*c
+        })
+        .collect();
+    robot = Robot::new(cables, *robot.platform(), 9.81).unwrap();
+    let p = pose(0.5, -0.3, 1.4, 0.0, 0.0, 0.0);
+    for model in [Model::Spring, Model::Catenary] {
+        let st = inverse(&robot, &p, model, &Load::default(), &opts()).unwrap();
+        // Spring: cables 0 and 7 (as SciPy's SLSQP finds); catenary: cable 7.
+        assert!(
+            st.at_min.contains(&7),
+            "{model:?}: cable 7 should sit on tension_min"
+        );
+        for (i, c) in st.cables.iter().enumerate() {
+            assert!(c.tension_platform >= 15.0 * (1.0 - 1e-12));
+            if st.at_min.contains(&i) {
+                assert!((c.tension_platform - 15.0).abs() <= 1e-9 * 15.0);
+            }
+        }
+        let r = residual_vector(&robot, &st);
+        assert!(r.norm() <= 1e-9 * 98.1);
+    }
+    // τ_min = 21 N on every cable at the home pose cannot be met (LP-checked).
+    let cables: Vec<RobotCable> = robot
+        .cables()
+        .iter()
+        .map(|c| RobotCable {
+            tension_min: 21.0,
+            ..*c
+        })
+        .collect();
+    let robot = Robot::new(cables, *robot.platform(), 9.81).unwrap();
+    let p = pose(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+    assert!(matches!(
+        inverse(&robot, &p, Model::Spring, &Load::default(), &opts()),
+        Err(CdprError::Infeasible { .. })
+    ));
+}
