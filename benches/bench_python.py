@@ -542,7 +542,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--n", type=int, default=10_000, help="cases for batch calls")
     parser.add_argument(
-        "--n-loop", type=int, default=300, help="cases (the first of --n) for Python-loop methods"
+        "--n-loop", type=int, default=1000, help="cases (the first of --n) for Python-loop methods"
     )
     parser.add_argument("--repeats", type=int, default=5, help="timed runs per method (median)")
     parser.add_argument("--big", type=int, default=1_000_000, help="solves in the big batch")

@@ -6,7 +6,10 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
 /// Deterministic CDPR-like cases: spans 0.5–20 m, light to heavy cables, taut to sagging.
-fn cases(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+/// Columns (x, z, l0, w, ea) of the bench cases.
+type Columns = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+fn cases(n: usize) -> Columns {
     let mut state = 0x9E37_79B9_7F4A_7C15u64;
     let mut next = move || {
         state ^= state << 13;
