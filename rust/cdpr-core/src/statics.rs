@@ -819,3 +819,81 @@ pub fn gravity_of(robot: &Robot, st: &Statics) -> (Vector3<f64>, Vector3<f64>) {
 pub fn residual_vector(robot: &Robot, st: &Statics) -> Vector6<f64> {
     wrench_residual(&st.cables, &external_wrench(robot, &st.pose, &st.load))
 }
+
+/// Rebuild a statics result from stored parts (pose, in-plane forces, unstrained lengths),
+/// without solving anything: the cable planes and levers follow from the pose, the tensions
+/// from the forces (catenary states are evaluated, not solved).
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] for lengths that do not match the robot or invalid forces.
+pub fn from_parts(
+    robot: &Robot,
+    pose: &Pose,
+    fx: &[f64],
+    fz: &[f64],
+    l0: &[f64],
+    model: Model,
+    load: &Load,
+) -> Result<Statics, CdprError> {
+    let m = robot.m();
+    for (name, len) in [
+        ("fx", fx.len()),
+        ("fz", fz.len()),
+        ("unstrained_lengths", l0.len()),
+    ] {
+        if len != m {
+            return Err(CdprError::invalid(
+                name,
+                len as f64,
+                format!("expected {m} values, one per cable"),
+            ));
+        }
+    }
+    let geo = geometry(robot, pose)?;
+    let cables = geo
+        .iter()
+        .zip(robot.cables())
+        .enumerate()
+        .map(|(i, (g, c))| {
+            let pre = format!("cables[{i}].");
+            match model {
+                Model::Catenary => {
+                    let cable = Cable::new(l0[i], c.weight, c.ea).map_err(|e| e.in_field(&pre))?;
+                    let s = State::new(fx[i], fz[i], &cable).map_err(|e| e.in_field(&pre))?;
+                    Ok(catenary_cable(g, &s))
+                }
+                Model::Spring => {
+                    crate::error::check_positive(&format!("{pre}l0"), l0[i])?;
+                    let tau = fx[i].hypot(fz[i]);
+                    Ok(straight_cable(g, c, tau, l0[i], tau == 0.0))
+                }
+            }
+        })
+        .collect::<Result<Vec<_>, CdprError>>()?;
+    let ext = external_wrench(robot, pose, load);
+    let residual = residual_norm(robot, &wrench_residual(&cables, &ext));
+    Ok(Statics {
+        pose: *pose,
+        model,
+        load: *load,
+        cables,
+        residual,
+        iterations: 0,
+        at_min: vec![],
+        at_max: vec![],
+    })
+}
+
+/// Is the equilibrium stable (Cartesian stiffness of its own model positive definite)?
+///
+/// # Errors
+/// As [`cartesian`].
+pub fn is_stable(robot: &Robot, st: &Statics) -> Result<bool, CdprError> {
+    let model = match st.model {
+        Model::Catenary => StiffnessModel::Catenary,
+        Model::Spring => StiffnessModel::SpringGeometric,
+    };
+    let k = cartesian(robot, st, model)?;
+    let ks = (&k + k.transpose()) * 0.5;
+    Ok(ks.cholesky().is_some())
+}

@@ -16,8 +16,10 @@ use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+mod statics;
+
 /// Map a core error to the matching `cdpr_fast.errors` exception, once for the whole binding.
-fn to_pyerr(py: Python<'_>, err: CdprError) -> PyErr {
+pub(crate) fn to_pyerr(py: Python<'_>, err: CdprError) -> PyErr {
     let class = match &err {
         CdprError::InvalidInput { .. } => "InvalidInputError",
         CdprError::NotConverged { .. } => "ConvergenceError",
@@ -48,7 +50,7 @@ fn to_pyerr(py: Python<'_>, err: CdprError) -> PyErr {
     build().unwrap_or_else(|e| e)
 }
 
-fn slice<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
+pub(crate) fn slice<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
     a.as_slice().map_err(|_| {
         PyRuntimeError::new_err(format!("{name}: internal error: array is not contiguous"))
     })
@@ -63,7 +65,7 @@ fn options(max_iter: u32, rtol_position: f64, rtol_force: f64) -> SolveOptions {
 }
 
 /// Run `f` without the GIL on `threads` workers (None: the global pool).
-fn run<T: Send>(
+pub(crate) fn run<T: Send>(
     py: Python<'_>,
     threads: Option<usize>,
     f: impl FnOnce() -> T + Send,
@@ -277,6 +279,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(catenary_state_batch, m)?)?;
     m.add_function(wrap_pyfunction!(catenary_spatial_batch, m)?)?;
     m.add_function(wrap_pyfunction!(catenary_profile_batch, m)?)?;
+    m.add_class::<statics::PyRobot>()?;
+    m.add_function(wrap_pyfunction!(statics::inverse_statics, m)?)?;
+    m.add_function(wrap_pyfunction!(statics::forward_statics, m)?)?;
+    m.add_function(wrap_pyfunction!(statics::stiffness_matrix, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

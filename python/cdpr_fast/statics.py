@@ -1,0 +1,728 @@
+"""Robot statics with sagging cables: inverse and forward problems, stiffness, pose error.
+
+The model (see ``docs/statics.md``): each cable is an elastic catenary between its exit point A
+(world frame) and its attachment B on the platform; the platform is held by the cable forces
+along the catenary *tangents* at B, its weight at the centre of mass and an optional external
+wrench (force, moment about the platform reference point, world frame). Every function offers
+the sag-aware ``"catenary"`` model and the classic straight massless ``"spring"`` model side by
+side. All numerics run in the Rust core.
+
+Units: m, N, kg, rad. A pose is ``Pose(position, rotation_vector)`` or an array
+``[x, y, z, rx, ry, rz]`` (``[x, y, z]`` for a point platform).
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _core
+from .catenary import as_float_array, report_failures
+from .errors import STATUS_OK, InvalidInputError
+from .pose import Pose
+from .robot import Robot
+
+__all__ = [
+    "PoseErrorResult",
+    "StaticsBatch",
+    "StaticsResult",
+    "core_robot",
+    "forward_statics",
+    "forward_statics_batch",
+    "inverse_statics",
+    "inverse_statics_batch",
+    "pose_error",
+    "stiffness_matrix",
+]
+
+FloatArray = NDArray[np.float64]
+StaticsModel = Literal["catenary", "spring"]
+StiffnessModel = Literal["catenary", "spring", "spring-geometric"]
+
+
+def _invalid(field_name: str, message: str) -> InvalidInputError:
+    err = InvalidInputError(f"{field_name}: {message}")
+    err.field = field_name
+    return err
+
+
+def core_robot(robot: Robot) -> Any:
+    """The frozen Rust robot of ``robot``, built once and cached on it.
+
+    Parameters
+    ----------
+    robot : Robot
+        A validated robot description.
+
+    Returns
+    -------
+    cdpr_fast._core.RobotCore
+    """
+    if not isinstance(robot, Robot):
+        raise _invalid("robot", f"expected a cdpr_fast.robot.Robot, got {type(robot).__name__}")
+    cached = robot.__dict__.get("_core_robot")
+    if cached is None:
+        p = robot.platform
+        rigid = p.kind == "rigid"
+        cached = _core.RobotCore(
+            np.ascontiguousarray(robot.exit_points, dtype=np.float64),
+            np.ascontiguousarray(robot.attachments, dtype=np.float64),
+            np.ascontiguousarray(robot.weight_per_length, dtype=np.float64),
+            np.ascontiguousarray(robot.axial_stiffness, dtype=np.float64),
+            np.ascontiguousarray(robot.tension_min, dtype=np.float64),
+            np.ascontiguousarray(robot.tension_max, dtype=np.float64),
+            rigid=rigid,
+            mass=float(p.mass),
+            center_of_mass=[float(v) for v in p.center_of_mass],
+            inertia=[[float(v) for v in row] for row in p.inertia],
+            gravity=float(robot.gravity),
+        )
+        robot.__dict__["_core_robot"] = cached
+    return cached
+
+
+def _pose_array(robot: Robot, pose: Pose | ArrayLike, name: str = "pose") -> FloatArray:
+    """A pose as ``[x, y, z, rx, ry, rz]``; checks a point platform has no rotation."""
+    if isinstance(pose, Pose):
+        arr = np.concatenate([pose.position, pose.rotation])
+    else:
+        arr = as_float_array(name, pose).reshape(-1)
+        if arr.size == 3:
+            arr = np.concatenate([arr, np.zeros(3)])
+        if arr.size != 6:
+            raise _invalid(
+                name, f"expected [x, y, z] or [x, y, z, rx, ry, rz], got {arr.size} numbers"
+            )
+    if not np.isfinite(arr).all():
+        raise _invalid(name, f"must be finite, got {arr.tolist()}")
+    if robot.platform.kind == "point" and np.any(arr[3:] != 0):
+        raise _invalid(name, "a point platform has no orientation; rotation must be zero")
+    return np.ascontiguousarray(arr, dtype=np.float64)
+
+
+def _poses_array(robot: Robot, poses: Sequence[Pose] | ArrayLike) -> FloatArray:
+    if isinstance(poses, Pose):
+        poses = [poses]
+    if isinstance(poses, (list, tuple)) and poses and isinstance(poses[0], Pose):
+        return np.stack([_pose_array(robot, p, f"poses[{i}]") for i, p in enumerate(poses)])
+    arr = as_float_array("poses", poses)
+    if arr.ndim != 2 or arr.shape[1] not in (3, 6):
+        raise _invalid("poses", f"expected shape (n, 6) or (n, 3), got {arr.shape}")
+    if arr.shape[1] == 3:
+        arr = np.concatenate([arr, np.zeros((arr.shape[0], 3))], axis=1)
+    if robot.platform.kind == "point" and np.any(arr[:, 3:] != 0):
+        raise _invalid("poses", "a point platform has no orientation; rotation must be zero")
+    return np.ascontiguousarray(arr, dtype=np.float64)
+
+
+def _wrench_array(robot: Robot, wrench: ArrayLike | None, name: str = "wrench") -> FloatArray:
+    """An external wrench as ``(6,)``: force [N] and moment about the reference point [N m]."""
+    if wrench is None:
+        return np.zeros(6)
+    arr = as_float_array(name, wrench).reshape(-1)
+    if arr.size == 3 and robot.platform.kind == "point":
+        arr = np.concatenate([arr, np.zeros(3)])
+    if arr.size != 6:
+        expect = "3 (force) or 6" if robot.platform.kind == "point" else "6 (force, moment)"
+        raise _invalid(name, f"expected {expect} numbers, got {arr.size}")
+    if not np.isfinite(arr).all():
+        raise _invalid(name, f"must be finite, got {arr.tolist()}")
+    if robot.platform.kind == "point" and np.any(arr[3:] != 0):
+        raise _invalid(name, "a point platform takes no moment")
+    return np.ascontiguousarray(arr, dtype=np.float64)
+
+
+def _check_model(name: str, model: str, allowed: tuple[str, ...]) -> None:
+    if model not in allowed:
+        raise _invalid(name, f"expected one of {', '.join(map(repr, allowed))}, got {model!r}")
+
+
+@dataclass(frozen=True)
+class StaticsResult:
+    """Static equilibrium of the platform and its cables.
+
+    Attributes
+    ----------
+    pose : Pose
+        Platform pose.
+    tensions : numpy.ndarray, shape (m,)
+        Cable tensions at the platform attachments [N].
+    tensions_exit : numpy.ndarray, shape (m,)
+        Cable tensions at the exit points [N].
+    forces : numpy.ndarray, shape (m, 3)
+        Forces of the cables **on the platform**, world frame [N] (along the catenary tangents).
+    unstrained_lengths : numpy.ndarray, shape (m,)
+        Unstrained cable lengths [m].
+    residual : float
+        Equilibrium residual: norm of (force [N], moment divided by the robot's length scale).
+    success : bool
+        True for a converged, admissible solution.
+    message : str
+        What happened.
+    nit : int
+        Outer iterations.
+    model : str
+        ``"catenary"`` or ``"spring"``.
+    fx, fz : numpy.ndarray, shape (m,)
+        Force of the platform on each cable at B in its vertical plane (horizontal, vertical)
+        [N]; the inputs of the stiffness evaluation.
+    at_min, at_max : numpy.ndarray of bool, shape (m,)
+        Cables on ``tension_min`` / ``tension_max`` (inverse problem).
+    slack : numpy.ndarray of bool, shape (m,)
+        Straight cables that went slack (forward spring model).
+    stable : bool
+        Cartesian stiffness of the model positive definite (a stable equilibrium).
+    wrench : numpy.ndarray, shape (6,)
+        External wrench on top of the platform weight.
+    added_mass : float
+        Mass added at the centre of mass [kg].
+    """
+
+    pose: Pose
+    tensions: FloatArray
+    tensions_exit: FloatArray
+    forces: FloatArray
+    unstrained_lengths: FloatArray
+    residual: float
+    success: bool
+    message: str
+    nit: int
+    model: str
+    fx: FloatArray
+    fz: FloatArray
+    at_min: NDArray[np.bool_]
+    at_max: NDArray[np.bool_]
+    slack: NDArray[np.bool_]
+    stable: bool
+    wrench: FloatArray
+    added_mass: float
+    robot: Robot = field(repr=False, compare=False)
+
+
+@dataclass(frozen=True)
+class StaticsBatch:
+    """Statics of many poses or load cases; NaN and a non-zero ``status`` where one failed.
+
+    Attributes
+    ----------
+    poses : numpy.ndarray, shape (n, 6)
+        Poses ``[x, y, z, rx, ry, rz]``.
+    tensions, tensions_exit, unstrained_lengths, fx, fz : numpy.ndarray, shape (n, m)
+        As in :class:`StaticsResult`.
+    forces : numpy.ndarray, shape (n, m, 3)
+        Cable forces on the platform [N].
+    residual : numpy.ndarray, shape (n,)
+    nit : numpy.ndarray of int, shape (n,)
+    stable : numpy.ndarray of bool, shape (n,)
+    at_min, at_max, slack : numpy.ndarray of bool, shape (n, m)
+    status : numpy.ndarray of int, shape (n,)
+        0 on success (see :data:`cdpr_fast.errors.STATUS_MESSAGES`).
+    messages : list of str
+        Per-item error message ("" on success).
+    model : str
+    """
+
+    poses: FloatArray
+    tensions: FloatArray
+    tensions_exit: FloatArray
+    forces: FloatArray
+    unstrained_lengths: FloatArray
+    fx: FloatArray
+    fz: FloatArray
+    residual: FloatArray
+    nit: NDArray[np.int32]
+    stable: NDArray[np.bool_]
+    at_min: NDArray[np.bool_]
+    at_max: NDArray[np.bool_]
+    slack: NDArray[np.bool_]
+    status: NDArray[np.int32]
+    messages: list[str]
+    model: str
+
+    @property
+    def success(self) -> NDArray[np.bool_]:
+        """True where the item was solved."""
+        return np.asarray(self.status == STATUS_OK)
+
+
+def _batch(out: dict[str, Any], n: int, m: int, model: str) -> StaticsBatch:
+    return StaticsBatch(
+        poses=out["pose"].reshape(n, 6),
+        tensions=out["tensions"].reshape(n, m),
+        tensions_exit=out["tensions_exit"].reshape(n, m),
+        forces=out["forces"].reshape(n, m, 3),
+        unstrained_lengths=out["unstrained_lengths"].reshape(n, m),
+        fx=out["fx"].reshape(n, m),
+        fz=out["fz"].reshape(n, m),
+        residual=out["residual"],
+        nit=out["iterations"],
+        stable=out["stable"],
+        at_min=out["at_min"].reshape(n, m),
+        at_max=out["at_max"].reshape(n, m),
+        slack=out["slack"].reshape(n, m),
+        status=out["status"],
+        messages=list(out["messages"]),
+        model=model,
+    )
+
+
+def _single(
+    robot: Robot, b: StaticsBatch, wrench: FloatArray, added_mass: float, message: str
+) -> StaticsResult:
+    return StaticsResult(
+        pose=Pose(position=b.poses[0, :3], rotation=b.poses[0, 3:]),
+        tensions=b.tensions[0],
+        tensions_exit=b.tensions_exit[0],
+        forces=b.forces[0],
+        unstrained_lengths=b.unstrained_lengths[0],
+        residual=float(b.residual[0]),
+        success=bool(b.status[0] == STATUS_OK),
+        message=message,
+        nit=int(b.nit[0]),
+        model=b.model,
+        fx=b.fx[0],
+        fz=b.fz[0],
+        at_min=b.at_min[0],
+        at_max=b.at_max[0],
+        slack=b.slack[0],
+        stable=bool(b.stable[0]),
+        wrench=wrench,
+        added_mass=added_mass,
+        robot=robot,
+    )
+
+
+def _mass(value: float) -> float:
+    v = float(as_float_array("added_mass", value))
+    if not (np.isfinite(v) and v >= 0):
+        raise _invalid("added_mass", f"must be finite and >= 0 kg, got {v}")
+    return v
+
+
+def inverse_statics(
+    robot: Robot,
+    pose: Pose | ArrayLike,
+    *,
+    model: StaticsModel = "catenary",
+    wrench: ArrayLike | None = None,
+    added_mass: float = 0.0,
+) -> StaticsResult:
+    """Tensions and unstrained lengths that hold the platform at ``pose``.
+
+    Minimises ``Σ τ_B²`` (tensions at the attachments) subject to equilibrium with the platform
+    weight and ``wrench``, ``tension_min <= τ_B`` and ``τ_A <= tension_max`` (tensions at the
+    exit points); the bounds may be active. ``"spring"``: straight massless cables, one QP,
+    ``L0 = l/(1 + τ/EA)``. ``"catenary"``: sequential QPs along each cable's exact catenary
+    force curve, from the spring solution.
+
+    Parameters
+    ----------
+    robot : Robot
+    pose : Pose or array_like, shape (6,) or (3,)
+        ``[x, y, z, rx, ry, rz]`` (m, rad).
+    model : {"catenary", "spring"}, optional
+    wrench : array_like, shape (6,), optional
+        External wrench on top of the weight: force [N], moment about the reference point
+        [N m], world frame.
+    added_mass : float, optional
+        Mass added at the centre of mass [kg].
+
+    Returns
+    -------
+    StaticsResult
+
+    Raises
+    ------
+    InfeasiblePoseError
+        No tension distribution within the bounds; the message names the cables and bounds.
+    InvalidInputError
+        Bad pose, wrench or model.
+    ConvergenceError, SlackCableError
+        The sag-aware solve failed.
+    """
+    _check_model("model", model, ("catenary", "spring"))
+    p = _pose_array(robot, pose)
+    w = _wrench_array(robot, wrench)
+    am = _mass(added_mass)
+    out = _core.inverse_statics(
+        core_robot(robot), p[None, :], w[None, :], np.array([am]), model=model, raise_errors=True
+    )
+    b = _batch(out, 1, robot.m, model)
+    msg = (
+        "solved"
+        if not b.at_min[0].any() and not b.at_max[0].any()
+        else (
+            f"solved; at tension_min: {[robot.cable_names[i] for i in np.flatnonzero(b.at_min[0])]}"
+            f", at tension_max: {[robot.cable_names[i] for i in np.flatnonzero(b.at_max[0])]}"
+        )
+    )
+    return _single(robot, b, w, am, msg)
+
+
+def inverse_statics_batch(
+    robot: Robot,
+    poses: Sequence[Pose] | ArrayLike,
+    *,
+    model: StaticsModel = "catenary",
+    wrench: ArrayLike | None = None,
+    added_mass: float = 0.0,
+    parallel: bool = True,
+    threads: int | None = None,
+) -> StaticsBatch:
+    """:func:`inverse_statics` for many poses at once (rayon-parallel, GIL released).
+
+    Parameters
+    ----------
+    robot : Robot
+    poses : sequence of Pose or array_like, shape (n, 6)
+    model, wrench, added_mass
+        As in :func:`inverse_statics` (one wrench for all poses).
+    parallel : bool, optional
+        Use all cores (results are identical either way).
+    threads : int, optional
+        Worker threads (default: one per core).
+
+    Returns
+    -------
+    StaticsBatch
+        Infeasible or failed poses get NaN and a status; one warning summarises them.
+    """
+    _check_model("model", model, ("catenary", "spring"))
+    p = _poses_array(robot, poses)
+    n = p.shape[0]
+    w = np.ascontiguousarray(np.broadcast_to(_wrench_array(robot, wrench), (n, 6)))
+    am = np.full(n, _mass(added_mass))
+    out = _core.inverse_statics(
+        core_robot(robot), p, w, am, model=model, parallel=parallel, threads=threads
+    )
+    b = _batch(out, n, robot.m, model)
+    report_failures(b.status, "inverse_statics_batch")
+    return b
+
+
+def _lengths(robot: Robot, unstrained_lengths: ArrayLike) -> FloatArray:
+    l0 = as_float_array("unstrained_lengths", unstrained_lengths).reshape(-1)
+    if l0.size != robot.m:
+        raise _invalid("unstrained_lengths", f"expected {robot.m} lengths, got {l0.size}")
+    bad = ~(np.isfinite(l0) & (l0 > 0))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise _invalid(f"unstrained_lengths[{i}]", f"must be finite and > 0, got {l0[i]}")
+    return np.ascontiguousarray(l0)
+
+
+def _initial(robot: Robot, initial_pose: Pose | ArrayLike | None) -> FloatArray:
+    if initial_pose is None:
+        if robot.home_pose is None:
+            raise _invalid("initial_pose", "required: the robot has no home_pose")
+        initial_pose = robot.home_pose
+    return _pose_array(robot, initial_pose, "initial_pose")
+
+
+def forward_statics(
+    robot: Robot,
+    unstrained_lengths: ArrayLike,
+    *,
+    model: StaticsModel = "catenary",
+    wrench: ArrayLike | None = None,
+    added_mass: float = 0.0,
+    initial_pose: Pose | ArrayLike | None = None,
+) -> StaticsResult:
+    """Equilibrium pose of the platform for given unstrained cable lengths.
+
+    Newton iteration on the wrench balance with the Cartesian stiffness of the model as the
+    exact Jacobian, rotations composed on SO(3), from ``initial_pose``. Several equilibria may
+    exist: the one reached from ``initial_pose`` is returned with ``stable`` telling whether
+    its stiffness is positive definite. For ``"spring"``, straight cables shorter than their
+    chord carry no force and are flagged in ``slack``.
+
+    Parameters
+    ----------
+    robot : Robot
+    unstrained_lengths : array_like, shape (m,)
+        Unstrained cable lengths [m].
+    model : {"catenary", "spring"}, optional
+    wrench : array_like, shape (6,), optional
+        External wrench on top of the weight (see :func:`inverse_statics`).
+    added_mass : float, optional
+        Mass added at the centre of mass [kg].
+    initial_pose : Pose or array_like, optional
+        Start of the iteration (default: the robot's ``home_pose``).
+
+    Returns
+    -------
+    StaticsResult
+
+    Raises
+    ------
+    ConvergenceError
+        No equilibrium found from ``initial_pose`` (with iterations and residual).
+    InvalidInputError
+        Bad lengths, wrench, pose or model.
+    """
+    _check_model("model", model, ("catenary", "spring"))
+    l0 = _lengths(robot, unstrained_lengths)
+    w = _wrench_array(robot, wrench)
+    am = _mass(added_mass)
+    out = _core.forward_statics(
+        core_robot(robot),
+        l0,
+        w[None, :],
+        np.array([am]),
+        _initial(robot, initial_pose),
+        model=model,
+        raise_errors=True,
+    )
+    b = _batch(out, 1, robot.m, model)
+    msg = "equilibrium found" + (
+        "" if b.stable[0] else " (unstable: stiffness not positive definite)"
+    )
+    if b.slack[0].any():
+        msg += f"; slack cables: {[robot.cable_names[i] for i in np.flatnonzero(b.slack[0])]}"
+    return _single(robot, b, w, am, msg)
+
+
+def forward_statics_batch(
+    robot: Robot,
+    unstrained_lengths: ArrayLike,
+    *,
+    wrenches: ArrayLike | None = None,
+    added_masses: ArrayLike | None = None,
+    model: StaticsModel = "catenary",
+    initial_pose: Pose | ArrayLike | None = None,
+    parallel: bool = True,
+    threads: int | None = None,
+) -> StaticsBatch:
+    """:func:`forward_statics` for many load cases at once, each from ``initial_pose``.
+
+    Parameters
+    ----------
+    robot : Robot
+    unstrained_lengths : array_like, shape (m,)
+    wrenches : array_like, shape (n, 6), optional
+        External wrench of each load case (default zero).
+    added_masses : array_like, shape (n,), optional
+        Mass added at the centre of mass in each load case [kg] (default zero).
+    model, initial_pose
+        As in :func:`forward_statics`.
+    parallel, threads
+        As in :func:`inverse_statics_batch`.
+
+    Returns
+    -------
+    StaticsBatch
+    """
+    _check_model("model", model, ("catenary", "spring"))
+    l0 = _lengths(robot, unstrained_lengths)
+    am = np.zeros(0) if added_masses is None else as_float_array("added_masses", added_masses)
+    if wrenches is None:
+        n = max(am.size, 1)
+        w = np.zeros((n, 6))
+    else:
+        wa = as_float_array("wrenches", wrenches)
+        wa = wa.reshape(-1, wa.shape[-1]) if wa.ndim else wa.reshape(1, 1)
+        w = np.stack([_wrench_array(robot, row, f"wrenches[{i}]") for i, row in enumerate(wa)])
+        n = w.shape[0]
+    if am.size == 0:
+        am = np.zeros(n)
+    if am.shape != (n,):
+        raise _invalid("added_masses", f"expected {n} masses, got shape {am.shape}")
+    out = _core.forward_statics(
+        core_robot(robot),
+        l0,
+        np.ascontiguousarray(w),
+        np.ascontiguousarray(am),
+        _initial(robot, initial_pose),
+        model=model,
+        parallel=parallel,
+        threads=threads,
+    )
+    b = _batch(out, n, robot.m, model)
+    report_failures(b.status, "forward_statics_batch")
+    return b
+
+
+def stiffness_matrix(
+    robot: Robot, statics: StaticsResult, *, model: StiffnessModel = "catenary"
+) -> FloatArray:
+    """Cartesian stiffness of the platform at a statics solution.
+
+    ``"catenary"``: ``Σ Gᵢᵀ Kᵢ Gᵢ`` with the 3×3 elastic-catenary cable stiffness plus the
+    geometric term of the tangent forces and the weight. ``"spring"``: ``Jᵀ diag(EA/L0) J``
+    (independent of the load). ``"spring-geometric"``: the massless limit of the catenary form,
+    ``(EA/L0) e eᵀ + (τ/l)(I − e eᵀ)`` per cable with the geometric term.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot the statics result belongs to.
+    statics : StaticsResult
+        From :func:`inverse_statics` or :func:`forward_statics` (``"catenary"`` stiffness
+        needs a catenary result).
+    model : {"catenary", "spring", "spring-geometric"}, optional
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 6) or (3, 3)
+        Restoring stiffness ``-d(wrench)/d(δp, δθ)`` [N/m, N/rad, N m/m, N m/rad]; δθ a small
+        rotation about world axes. Symmetric positive definite at a stable equilibrium.
+    """
+    _check_model("model", model, ("catenary", "spring", "spring-geometric"))
+    if not isinstance(statics, StaticsResult):
+        raise _invalid("statics", f"expected a StaticsResult, got {type(statics).__name__}")
+    if statics.robot is not robot and statics.robot != robot:
+        raise _invalid("statics", "this statics result belongs to another robot")
+    if not statics.success:
+        raise _invalid("statics", "the statics result is not a solution")
+    k = _core.stiffness_matrix(
+        core_robot(robot),
+        np.concatenate([statics.pose.position, statics.pose.rotation]),
+        np.ascontiguousarray(statics.fx),
+        np.ascontiguousarray(statics.fz),
+        np.ascontiguousarray(statics.unstrained_lengths),
+        np.ascontiguousarray(statics.wrench),
+        float(statics.added_mass),
+        statics_model=statics.model,
+        model=model,
+    )
+    return k.reshape(robot.dof, robot.dof)
+
+
+@dataclass(frozen=True)
+class PoseErrorResult:
+    """Pose error of the platform under a sequence of loads, lengths held.
+
+    Attributes
+    ----------
+    loads : list
+        The loads as given (added mass [kg] or wrench).
+    added_mass : numpy.ndarray, shape (n,)
+        Added mass of each load case [kg].
+    wrench : numpy.ndarray, shape (n, 6)
+        External wrench of each load case.
+    position_error : numpy.ndarray, shape (n, 3)
+        ``p(load) − p_d`` [m].
+    rotation_error : numpy.ndarray, shape (n, 3)
+        Rotation vector of ``R(load) R_dᵀ`` [rad].
+    poses : numpy.ndarray, shape (n, 6)
+        Equilibrium poses.
+    tensions : numpy.ndarray, shape (n, m)
+        Tensions at the platform [N].
+    unstrained_lengths : numpy.ndarray, shape (m,)
+        The lengths held (from the commanded model at the reference load).
+    status : numpy.ndarray of int, shape (n,)
+    model, commanded : str
+    """
+
+    loads: list[Any]
+    added_mass: FloatArray
+    wrench: FloatArray
+    position_error: FloatArray
+    rotation_error: FloatArray
+    poses: FloatArray
+    tensions: FloatArray
+    unstrained_lengths: FloatArray
+    status: NDArray[np.int32]
+    model: str
+    commanded: str
+
+    @property
+    def success(self) -> NDArray[np.bool_]:
+        """True where the forward problem was solved."""
+        return np.asarray(self.status == STATUS_OK)
+
+
+def _parse_loads(robot: Robot, loads: Sequence[float | ArrayLike]) -> tuple[FloatArray, FloatArray]:
+    if np.ndim(loads) == 0:
+        raise _invalid("loads", "expected a sequence of added masses [kg] or wrenches")
+    masses, wrenches = [], []
+    for i, load in enumerate(loads):
+        if np.ndim(load) == 0:
+            mass = float(as_float_array(f"loads[{i}]", load))
+            if not (np.isfinite(mass) and mass >= 0):
+                raise _invalid(f"loads[{i}]", f"an added mass must be finite and >= 0, got {load}")
+            masses.append(mass)
+            wrenches.append(np.zeros(6))
+        else:
+            masses.append(0.0)
+            wrenches.append(_wrench_array(robot, load, f"loads[{i}]"))
+    return np.array(masses, dtype=np.float64), np.array(wrenches, dtype=np.float64).reshape(-1, 6)
+
+
+def pose_error(
+    robot: Robot,
+    pose: Pose | ArrayLike,
+    loads: Sequence[float | ArrayLike],
+    *,
+    model: StaticsModel = "catenary",
+    commanded: Literal["catenary", "spring", "chord"] = "catenary",
+) -> PoseErrorResult:
+    """Static stiffness index: how far the platform moves as the load changes, lengths held.
+
+    The unstrained lengths are those a controller commands for ``pose`` at the reference load
+    (the platform weight alone): the sag-aware inverse solution (``"catenary"``), the straight
+    spring one (``"spring"``), or the bare chord lengths (``"chord"``, an uncompensated
+    geometric controller). For each load, the forward problem of ``model`` is solved from
+    ``pose`` and the error ``X(load) − X_d`` reported. With sagging cables the error is not
+    linear in the load: the robot stiffens as the tensions rise.
+
+    Parameters
+    ----------
+    robot : Robot
+    pose : Pose or array_like
+        Nominal pose X_d.
+    loads : sequence
+        Each an added mass at the centre of mass [kg] (a number) or an external wrench
+        (6 numbers: force [N], moment [N m]).
+    model : {"catenary", "spring"}, optional
+        Cable model of the forward problem.
+    commanded : {"catenary", "spring", "chord"}, optional
+        Which model's unstrained lengths are held.
+
+    Returns
+    -------
+    PoseErrorResult
+        Failed load cases have NaN errors and a non-zero status (one warning).
+    """
+    _check_model("model", model, ("catenary", "spring"))
+    _check_model("commanded", commanded, ("catenary", "spring", "chord"))
+    p = _pose_array(robot, pose)
+    masses, wrenches = _parse_loads(robot, loads)
+    if commanded == "chord":
+        pz = Pose(position=p[:3], rotation=p[3:])
+        b_world = pz.transform(robot.attachments)
+        l0 = np.linalg.norm(b_world - robot.exit_points, axis=1)
+    else:
+        l0 = inverse_statics(robot, p, model=commanded).unstrained_lengths
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        b = forward_statics_batch(
+            robot, l0, wrenches=wrenches, added_masses=masses, model=model, initial_pose=p
+        )
+    nominal = Pose(position=p[:3], rotation=p[3:])
+    n = masses.size
+    dpos = np.full((n, 3), np.nan)
+    drot = np.full((n, 3), np.nan)
+    for k in np.flatnonzero(b.success):
+        dp, dr = Pose(position=b.poses[k, :3], rotation=b.poses[k, 3:]).error(nominal)
+        dpos[k], drot[k] = dp, dr
+    for w in caught:
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return PoseErrorResult(
+        loads=list(loads),
+        added_mass=masses,
+        wrench=wrenches,
+        position_error=dpos,
+        rotation_error=drot,
+        poses=b.poses,
+        tensions=b.tensions,
+        unstrained_lengths=l0,
+        status=b.status,
+        model=model,
+        commanded=commanded,
+    )
