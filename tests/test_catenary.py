@@ -369,8 +369,10 @@ def test_property_round_trip_and_positive_definite_flexibility(case):
 
 @settings(max_examples=200, deadline=None)
 @given(st.floats(0.3, 20), st.floats(-1.4, 1.4), st.floats(1e-3, 20), st.floats(1e3, 1e7))
-def test_property_longer_cable_carries_less_tension(span, ang, w, ea):
+def test_property_longer_cable_pulls_less_horizontally(span, ang, w, ea):
+    # The horizontal force falls monotonically with l0 (the tension at B need not: a heavy,
+    # steep cable that gets longer hangs deeper and B carries more of its weight).
     x, z = span * np.cos(ang), span * np.sin(ang)
     r = cat.solve(x, z, [0.99 * span, 1.0 * span, 1.05 * span], w, ea)
     assert r.success.all()
-    assert r.tension_platform[0] > r.tension_platform[1] > r.tension_platform[2]
+    assert r.fx[0] > r.fx[1] > r.fx[2]

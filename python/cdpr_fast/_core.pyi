@@ -1,9 +1,12 @@
 """Type stubs of the private Rust extension ``cdpr_fast._core`` (checked with mypy.stubtest)."""
 
+from typing import Any, final
+
 import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
+    "RobotCore",
     "__version__",
     "catenary_check_spatial",
     "catenary_check_state",
@@ -12,6 +15,9 @@ __all__ = [
     "catenary_solve_batch",
     "catenary_spatial_batch",
     "catenary_state_batch",
+    "forward_statics",
+    "inverse_statics",
+    "stiffness_matrix",
 ]
 
 __version__: str
@@ -41,7 +47,7 @@ def catenary_solve_batch(
     max_iter: int = 60,
     rtol_position: float = 1e-12,
     rtol_force: float = 1e-11,
-) -> dict[str, NDArray[np.float64] | NDArray[np.int32]]: ...
+) -> dict[str, Any]: ...
 def catenary_check_state(fx: float, fz: float, l0: float, weight: float, ea: float) -> None: ...
 def catenary_check_spatial(
     exit_point: _F | list[float],
@@ -52,7 +58,7 @@ def catenary_check_spatial(
 ) -> None: ...
 def catenary_state_batch(
     fx: _F, fz: _F, l0: _F, weight: _F, ea: _F, *, parallel: bool = True
-) -> dict[str, NDArray[np.float64] | NDArray[np.int32]]: ...
+) -> dict[str, Any]: ...
 def catenary_spatial_batch(
     exit_point: _F,
     attachment: _F,
@@ -64,7 +70,73 @@ def catenary_spatial_batch(
     max_iter: int = 60,
     rtol_position: float = 1e-12,
     rtol_force: float = 1e-11,
-) -> dict[str, NDArray[np.float64] | NDArray[np.int32]]: ...
+) -> dict[str, Any]: ...
 def catenary_profile_batch(
     fx: _F, fz: _F, l0: _F, weight: _F, ea: _F, npts: int, *, parallel: bool = True
 ) -> tuple[_F, _I]: ...
+
+@final
+class RobotCore:
+    """A validated robot, built once from the Python description and frozen."""
+
+    def __new__(
+        cls,
+        exit_points: _F,
+        attachments: _F,
+        weight: _F,
+        ea: _F,
+        tension_min: _F,
+        tension_max: _F,
+        *,
+        rigid: bool,
+        mass: float,
+        center_of_mass: list[float] | tuple[float, float, float],
+        inertia: list[list[float]],
+        gravity: float,
+    ) -> RobotCore: ...
+    @property
+    def m(self) -> int: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def length_scale(self) -> float: ...
+
+def inverse_statics(
+    robot: RobotCore,
+    poses: _F,
+    wrench: _F,
+    added_mass: _F,
+    *,
+    model: str,
+    parallel: bool = True,
+    threads: int | None = None,
+    raise_errors: bool = False,
+    max_iter: int = 100,
+    rtol: float = 1e-12,
+) -> dict[str, Any]: ...
+def forward_statics(
+    robot: RobotCore,
+    unstrained_lengths: _F,
+    wrench: _F,
+    added_mass: _F,
+    initial: _F,
+    *,
+    model: str,
+    parallel: bool = True,
+    threads: int | None = None,
+    raise_errors: bool = False,
+    max_iter: int = 100,
+    rtol: float = 1e-12,
+) -> dict[str, Any]: ...
+def stiffness_matrix(
+    robot: RobotCore,
+    pose: _F,
+    fx: _F,
+    fz: _F,
+    unstrained_lengths: _F,
+    wrench: _F,
+    added_mass: float,
+    *,
+    statics_model: str,
+    model: str,
+) -> _F: ...

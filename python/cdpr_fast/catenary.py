@@ -239,7 +239,14 @@ def solve(
             float(as_float_array(k, v)) for k, v in zip(names, (x, z, l0, weight, ea), strict=True)
         ]
         fx, fz, tb, ta, it, res = _core.catenary_solve(
-            *args, max_iter=max_iter, rtol_position=rtol_position, rtol_force=rtol_force
+            args[0],
+            args[1],
+            args[2],
+            args[3],
+            args[4],
+            max_iter=max_iter,
+            rtol_position=rtol_position,
+            rtol_force=rtol_force,
         )
         f = np.float64
         return SolveResult(
@@ -264,9 +271,9 @@ def solve(
         rtol_position=rtol_position,
         rtol_force=rtol_force,
     )
-    res = SolveResult(**{k: v.reshape(shape) for k, v in out.items()})
-    report_failures(res.status, "catenary.solve")
-    return res
+    result = SolveResult(**{k: v.reshape(shape) for k, v in out.items()})
+    report_failures(result.status, "catenary.solve")
+    return result
 
 
 @dataclass(frozen=True)

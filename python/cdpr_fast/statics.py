@@ -13,17 +13,18 @@ Units: m, N, kg, rad. A pose is ``Pose(position, rotation_vector)`` or an array
 
 from __future__ import annotations
 
+import re
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .catenary import as_float_array, report_failures
-from .errors import STATUS_OK, InvalidInputError
+from .errors import STATUS_OK, CdprError, InvalidInputError
 from .pose import Pose
 from .robot import Robot
 
@@ -79,7 +80,10 @@ def core_robot(robot: Robot) -> Any:
             rigid=rigid,
             mass=float(p.mass),
             center_of_mass=[float(v) for v in p.center_of_mass],
-            inertia=[[float(v) for v in row] for row in p.inertia],
+            inertia=[
+                [float(v) for v in row]
+                for row in (np.zeros((3, 3)) if p.inertia is None else p.inertia)
+            ],
             gravity=float(robot.gravity),
         )
         robot.__dict__["_core_robot"] = cached
@@ -110,7 +114,7 @@ def _poses_array(robot: Robot, poses: Sequence[Pose] | ArrayLike) -> FloatArray:
         poses = [poses]
     if isinstance(poses, (list, tuple)) and poses and isinstance(poses[0], Pose):
         return np.stack([_pose_array(robot, p, f"poses[{i}]") for i, p in enumerate(poses)])
-    arr = as_float_array("poses", poses)
+    arr = as_float_array("poses", cast(ArrayLike, poses))
     if arr.ndim != 2 or arr.shape[1] not in (3, 6):
         raise _invalid("poses", f"expected shape (n, 6) or (n, 3), got {arr.shape}")
     if arr.shape[1] == 3:
@@ -135,6 +139,29 @@ def _wrench_array(robot: Robot, wrench: ArrayLike | None, name: str = "wrench") 
     if robot.platform.kind == "point" and np.any(arr[3:] != 0):
         raise _invalid(name, "a point platform takes no moment")
     return np.ascontiguousarray(arr, dtype=np.float64)
+
+
+def _name_cables(robot: Robot, exc: CdprError) -> CdprError:
+    """The same error with the core's cable indices replaced by the cable names."""
+    names = robot.cable_names
+
+    def name(match: re.Match[str]) -> str:
+        i = int(match.group(1))
+        return f"cable {names[i]!r}" if 0 <= i < len(names) else match.group(0)
+
+    text = re.sub(r"cable (\d+)", name, str(exc))
+    text = re.sub(
+        r"cables\[(\d+)\]",
+        lambda mt: (
+            f"cables[{mt.group(1)}] ({names[int(mt.group(1))]!r})"
+            if int(mt.group(1)) < len(names)
+            else mt.group(0)
+        ),
+        text,
+    )
+    new = type(exc)(text)
+    new.__dict__.update(exc.__dict__)
+    return new
 
 
 def _check_model(name: str, model: str, allowed: tuple[str, ...]) -> None:
@@ -346,12 +373,21 @@ def inverse_statics(
         The sag-aware solve failed.
     """
     _check_model("model", model, ("catenary", "spring"))
+    core = core_robot(robot)
     p = _pose_array(robot, pose)
     w = _wrench_array(robot, wrench)
     am = _mass(added_mass)
-    out = _core.inverse_statics(
-        core_robot(robot), p[None, :], w[None, :], np.array([am]), model=model, raise_errors=True
-    )
+    try:
+        out = _core.inverse_statics(
+            core,
+            p[None, :],
+            w[None, :],
+            np.array([am]),
+            model=model,
+            raise_errors=True,
+        )
+    except CdprError as exc:
+        raise _name_cables(robot, exc) from None
     b = _batch(out, 1, robot.m, model)
     msg = (
         "solved"
@@ -393,13 +429,12 @@ def inverse_statics_batch(
         Infeasible or failed poses get NaN and a status; one warning summarises them.
     """
     _check_model("model", model, ("catenary", "spring"))
+    core = core_robot(robot)
     p = _poses_array(robot, poses)
     n = p.shape[0]
     w = np.ascontiguousarray(np.broadcast_to(_wrench_array(robot, wrench), (n, 6)))
     am = np.full(n, _mass(added_mass))
-    out = _core.inverse_statics(
-        core_robot(robot), p, w, am, model=model, parallel=parallel, threads=threads
-    )
+    out = _core.inverse_statics(core, p, w, am, model=model, parallel=parallel, threads=threads)
     b = _batch(out, n, robot.m, model)
     report_failures(b.status, "inverse_statics_batch")
     return b
@@ -466,11 +501,12 @@ def forward_statics(
         Bad lengths, wrench, pose or model.
     """
     _check_model("model", model, ("catenary", "spring"))
+    core = core_robot(robot)
     l0 = _lengths(robot, unstrained_lengths)
     w = _wrench_array(robot, wrench)
     am = _mass(added_mass)
     out = _core.forward_statics(
-        core_robot(robot),
+        core,
         l0,
         w[None, :],
         np.array([am]),
@@ -518,6 +554,7 @@ def forward_statics_batch(
     StaticsBatch
     """
     _check_model("model", model, ("catenary", "spring"))
+    core = core_robot(robot)
     l0 = _lengths(robot, unstrained_lengths)
     am = np.zeros(0) if added_masses is None else as_float_array("added_masses", added_masses)
     if wrenches is None:
@@ -533,7 +570,7 @@ def forward_statics_batch(
     if am.shape != (n,):
         raise _invalid("added_masses", f"expected {n} masses, got shape {am.shape}")
     out = _core.forward_statics(
-        core_robot(robot),
+        core,
         l0,
         np.ascontiguousarray(w),
         np.ascontiguousarray(am),
@@ -573,6 +610,7 @@ def stiffness_matrix(
         rotation about world axes. Symmetric positive definite at a stable equilibrium.
     """
     _check_model("model", model, ("catenary", "spring", "spring-geometric"))
+    core = core_robot(robot)
     if not isinstance(statics, StaticsResult):
         raise _invalid("statics", f"expected a StaticsResult, got {type(statics).__name__}")
     if statics.robot is not robot and statics.robot != robot:
@@ -580,7 +618,7 @@ def stiffness_matrix(
     if not statics.success:
         raise _invalid("statics", "the statics result is not a solution")
     k = _core.stiffness_matrix(
-        core_robot(robot),
+        core,
         np.concatenate([statics.pose.position, statics.pose.rotation]),
         np.ascontiguousarray(statics.fx),
         np.ascontiguousarray(statics.fz),
@@ -638,7 +676,7 @@ class PoseErrorResult:
 
 
 def _parse_loads(robot: Robot, loads: Sequence[float | ArrayLike]) -> tuple[FloatArray, FloatArray]:
-    if np.ndim(loads) == 0:
+    if np.ndim(cast(ArrayLike, loads)) == 0:
         raise _invalid("loads", "expected a sequence of added masses [kg] or wrenches")
     masses, wrenches = [], []
     for i, load in enumerate(loads):
@@ -690,6 +728,7 @@ def pose_error(
         Failed load cases have NaN errors and a non-zero status (one warning).
     """
     _check_model("model", model, ("catenary", "spring"))
+    core_robot(robot)  # validates the robot before anything else
     _check_model("commanded", commanded, ("catenary", "spring", "chord"))
     p = _pose_array(robot, pose)
     masses, wrenches = _parse_loads(robot, loads)

@@ -63,20 +63,39 @@ pub fn min_norm(
     d: &DVector<f64>,
 ) -> Result<QpSolution, QpError> {
     let n = a.ncols().max(c.ncols());
-    // Equality-constrained minimiser: y = Aᵀ (A Aᵀ)⁻¹ b.
-    let mut y = if a.nrows() > 0 {
-        let gram = a * a.transpose();
-        let chol = gram.cholesky().ok_or(QpError::Equalities)?;
-        let y = a.transpose() * chol.solve(b);
-        let res = (a * &y - b).amax();
-        let tol = 1e-9 * (b.amax() + a.amax() * y.amax()).max(f64::MIN_POSITIVE);
-        if res.is_nan() || res > tol {
+    // Reduce the equalities to an independent set (a robot may have fewer cables than wrench
+    // rows, or dependent rows): A' = U_rᵀ A, b' = U_rᵀ b over the numerically non-zero singular
+    // values; the discarded part of b must vanish, else the wrench is out of range.
+    let (a, b) = if a.nrows() > 0 {
+        let svd = a.clone().svd(true, false);
+        let u = svd.u.as_ref().ok_or(QpError::Equalities)?;
+        let smax = svd.singular_values.max();
+        let keep: Vec<usize> = (0..svd.singular_values.len())
+            .filter(|&k| svd.singular_values[k] > 1e-12 * smax)
+            .collect();
+        if keep.is_empty() {
             return Err(QpError::Equalities);
         }
-        y
+        let ur = u.select_columns(keep.iter());
+        let br = ur.transpose() * b;
+        let lost = (b - &ur * &br).norm();
+        if lost.is_nan() || lost > 1e-9 * b.norm().max(f64::MIN_POSITIVE) {
+            return Err(QpError::Equalities);
+        }
+        (ur.transpose() * a, br)
+    } else {
+        (a.clone(), b.clone())
+    };
+    let (a, b) = (&a, &b);
+    // Equality-constrained minimiser: y = Aᵀ (A Aᵀ)⁻¹ b.
+    let y = if a.nrows() > 0 {
+        let gram = a * a.transpose();
+        let chol = gram.cholesky().ok_or(QpError::Equalities)?;
+        a.transpose() * chol.solve(b)
     } else {
         DVector::zeros(n)
     };
+    let mut y = y;
     // Active set: the equalities (always, multipliers free) then inequalities.
     let mut active: Vec<usize> = Vec::new();
     let mut u: Vec<f64> = Vec::new();
