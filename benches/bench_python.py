@@ -1,10 +1,10 @@
 """Benchmarks of cdpr_fast from Python against peer implementations.
 
-Run ``python benches/bench_python.py [--n N] [--sections catenary,catenary_big]``. Each section
-is a function registered in ``SECTIONS``; it times every method on the *same* cases, prints
-microseconds per solve, the ratio to the section's baseline (cdpr_fast batch) and the largest
-disagreement of each method with the reference solution, so that a faster method is never one
-that solves a different problem. Timings are medians over ``--repeats`` runs of
+Run ``python benches/bench_python.py [--n N] [--sections catenary,inverse_statics]``. Each
+section is a function registered in ``SECTIONS``; it times every method on the *same* cases,
+prints microseconds per solve, the ratio to the section's baseline (cdpr_fast batch) and the
+largest disagreement of each method with the reference solution, so that a faster method is
+never one that solves a different problem. Timings are medians over ``--repeats`` runs of
 ``time.perf_counter`` after one warm-up run, with the garbage collector off.
 
 Sections
@@ -16,9 +16,22 @@ catenary
     on the direct end-point formulas of physics.md §2.2 from the straight-cable start.
 catenary_big
     ``--big`` (default 1e6) inverse solves through one batch call.
+inverse_statics
+    Sag-aware inverse statics of R8 and CoGiRo (physics.md §3.2) over ``--n-poses`` random poses:
+    ``cdpr_fast.statics.inverse_statics_batch`` (all poses, statuses counted; the solved poses
+    again on their own; one thread; the spring model for scale) against a plain
+    ``scipy.optimize.minimize(method="SLSQP")`` formulation of the same problem (variables
+    ``Fx, Fz, L0`` per cable, objective ``sum tau_B^2``, the Irvine end-point equations and the
+    six wrench equations as equalities, ``tension_min <= tau_B``, ``tau_A <= tension_max``) on
+    the first ``--n-slsqp`` poses cdpr_fast solved.
+forward_statics
+    Forward statics of CoGiRo over ``--n-loads`` load cases (added masses and wrenches, L0 = the
+    chords at the home pose): ``cdpr_fast.statics.forward_statics_batch`` against MoorPy's
+    ``System.solveEquilibrium`` on a Body/Point/Line model of the robot (the model of
+    tests/test_statics_moorpy.py) on the first ``--n-moorpy`` cases.
 
-Later sections (robot statics vs SciPy SLSQP and a MoorPy equilibrium model, DSM frequency
-search vs NumPy) register themselves the same way with ``@section("name")``.
+Later sections (DSM frequency search vs NumPy) register themselves the same way with
+``@section("name")``; a section returns one table or a list of tables.
 """
 
 from __future__ import annotations
@@ -36,6 +49,7 @@ import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, TypeVar
 
 import numpy as np
@@ -70,6 +84,11 @@ class Config:
     big: int
     seed: int
     ea_over_wl_max: float
+    n_poses: int = 1000
+    n_slsqp: int = 20
+    n_slsqp_failed: int = 5
+    n_loads: int = 200
+    n_moorpy: int = 10
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -87,8 +106,9 @@ class Row:
     failures : int
         Solves the method itself reported as failed (or returned non-finite).
     max_rel_diff : float or None
-        Largest ``max(|dFx|, |dFz|) / tension`` against the section's reference, over the cases
-        both solved; None if not compared.
+        Largest relative disagreement with the section's reference over the cases both solved
+        (catenary: ``max(|dFx|, |dFz|) / tension``; statics: ``max |d tau_B| / tau_B``); None
+        if not compared.
     note : str
         Free text (why unavailable, what the reference was, ...).
     """
@@ -116,7 +136,7 @@ class SectionResult:
     notes: list[str] = field(default_factory=list)
 
 
-Section = Callable[[Config], SectionResult]
+Section = Callable[[Config], SectionResult | list[SectionResult]]
 SECTIONS: dict[str, Section] = {}
 
 
@@ -382,6 +402,426 @@ def max_rel_diff(
 
 
 # --------------------------------------------------------------------------------------------
+# Robot statics: random poses, the SciPy SLSQP inverse, the MoorPy forward model
+# --------------------------------------------------------------------------------------------
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+"""The example robot files (``r8.toml``, ``cogiro.toml``)."""
+
+SLSQP_FTOL = 1e-11
+"""``ftol`` of SLSQP on the objective normalised to ~1 (``sum (tau_B / F_s)^2``). Tighter values
+(1e-12, 1e-13) are never met: SLSQP then runs to ``maxiter`` on almost every pose."""
+
+SLSQP_MAXITER = 500
+SLSQP_FEASIBLE_TOL = 1e-8
+"""A SLSQP result counts as solved only if it reports success and meets every scaled constraint
+(end-point errors as forces, wrench over the weight, tension bounds over F_s^2) to this."""
+
+MOORPY_EQ_TOL = 1e-11
+"""``tol`` of MoorPy's ``solveEquilibrium`` [m]; see tests/test_statics_moorpy.py (1e-10 stops
+~3e-11 rad short, ~1e-8 in tension; 1e-12 is 10-40x slower; 1e-13 falls back silently)."""
+
+MOORPY_DEPTH = 1e4
+"""Water depth of the MoorPy model [m]: the seabed far below every cable."""
+
+
+def _load_robot(name: str) -> tuple[Any, str]:
+    """Return ``(Robot, "")`` for ``examples/<name>.toml``, or ``(None, why)``."""
+    try:
+        from cdpr_fast.robot import Robot
+    except ImportError as exc:
+        return None, f"cdpr_fast.robot not importable ({exc})"
+    return Robot.from_toml(EXAMPLES / f"{name}.toml"), ""
+
+
+def random_poses(robot: Any, n: int, seed: int) -> FloatArray:
+    """Random poses inside the frame of a suspended robot.
+
+    Positions uniform in the central half of the exit points' bounding box horizontally and
+    between 10 % and 80 % of the mean exit-point height; rotation vectors uniform in
+    ``[-0.05, 0.05]`` rad per component. Feasibility is not guaranteed.
+
+    Parameters
+    ----------
+    robot : cdpr_fast.robot.Robot
+    n : int
+        Number of poses.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 6)
+        ``[x, y, z, rx, ry, rz]`` [m, rad].
+    """
+    rng = np.random.default_rng(seed)
+    a = np.asarray(robot.exit_points)
+    lo, hi = a.min(axis=0), a.max(axis=0)
+    centre, half = 0.5 * (lo[:2] + hi[:2]), 0.5 * (hi[:2] - lo[:2])
+    top = float(a[:, 2].mean())
+    xy = centre + 0.5 * half * rng.uniform(-1.0, 1.0, (n, 2))
+    z = rng.uniform(0.1 * top, 0.8 * top, n)
+    rot = rng.uniform(-0.05, 0.05, (n, 3))
+    return np.column_stack([xy, z, rot])
+
+
+def _asinh_difference(a: FloatArray, delta: FloatArray) -> FloatArray:
+    """``asinh(a) - asinh(a - delta)`` without cancellation (physics.md §2.3), ``delta > 0``."""
+    b = a - delta
+    aa, bb = np.abs(a), np.abs(b)
+    same_sign = delta * (aa + bb) / (aa * np.sqrt(1.0 + b * b) + bb * np.sqrt(1.0 + a * a))
+    return np.where(a * b > 0.0, np.arcsinh(same_sign), np.arcsinh(a) - np.arcsinh(b))
+
+
+def elastic_catenary(
+    fx: FloatArray, fz: FloatArray, l0: FloatArray, w: FloatArray, ea: FloatArray
+) -> dict[str, FloatArray]:
+    """End point of B, its flexibility and length sensitivity for the force at B (physics.md §2).
+
+    Parameters
+    ----------
+    fx, fz : numpy.ndarray
+        Force of the platform on the cable at B, horizontal (> 0) and vertical [N].
+    l0, w, ea : numpy.ndarray
+        Unstrained length [m], weight per unstrained length (> 0) [N/m], EA [N].
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``x, z`` (B relative to A in the cable plane [m]), ``cxx, cxz, czz`` (flexibility
+        [m/N]), ``dx_dl0, dz_dl0`` and the tensions ``tau_b, tau_a`` [N].
+    """
+    fa = fz - w * l0
+    tau_b, tau_a = np.hypot(fx, fz), np.hypot(fx, fa)
+    p = _asinh_difference(fz / fx, w * l0 / fx) / w
+    g_same = l0 * fx**2 * (fz + fa) / (tau_a * tau_b * (fz * tau_a + fa * tau_b))
+    g_direct = (fz / tau_b - fa / tau_a) / w
+    g = np.where(fz * fa > 0.0, g_same, g_direct)
+    sens = (1.0 + tau_a / ea) / tau_a
+    return {
+        "x": fx * l0 / ea + fx * p,
+        "z": fz * l0 / ea - w * l0**2 / (2.0 * ea) + l0 * (fz + fa) / (tau_b + tau_a),
+        "cxx": l0 / ea + p - g,
+        "cxz": -fx * l0 * (fz + fa) / (tau_a * tau_b * (tau_a + tau_b)),
+        "czz": l0 / ea + g,
+        "dx_dl0": sens * fx,
+        "dz_dl0": sens * fa,
+        "tau_b": tau_b,
+        "tau_a": tau_a,
+    }
+
+
+@dataclass(frozen=True, kw_only=True)
+class SlsqpSolution:
+    """Result of :meth:`SlsqpInverse.solve` (tensions and lengths NaN unless ``solved``)."""
+
+    tensions: FloatArray
+    tensions_exit: FloatArray
+    unstrained_lengths: FloatArray
+    success: bool
+    feasible: bool
+    nit: int
+    max_violation: float
+    max_length_ratio: float
+
+    @property
+    def solved(self) -> bool:
+        """SLSQP reported success and every constraint holds to ``SLSQP_FEASIBLE_TOL``."""
+        return self.success and self.feasible
+
+
+class SlsqpInverse:
+    """Sag-aware inverse statics of one pose with ``scipy.optimize.minimize(method="SLSQP")``.
+
+    The problem of physics.md §3.2, written directly: variables ``(Fx_i, Fz_i, L0_i)`` (scaled by
+    ``F_s`` = platform weight / m and by the chords); objective ``sum tau_B,i^2``; equalities:
+    the Irvine end-point equations of each cable in its vertical plane (§2.2, stable forms of
+    §2.3, residuals as forces ``EA/l * error``) and the six wrench equations (§3.1, platform
+    weight at the COM, no external load); inequalities ``tau_B >= tension_min`` and
+    ``tau_A <= tension_max``; bounds ``Fx > 0``, ``L0 > 0``. Analytic gradients of every
+    function (the flexibility and length sensitivity of §2.4), which favours SciPy: with
+    finite differences each iteration costs ``3 m + 1`` evaluations more. Start: the straight
+    massless cables' minimum-norm tension distribution, clipped to the bounds, with
+    ``L0 = l / (1 + tau / EA)`` and forces along the chords.
+
+    Parameters
+    ----------
+    robot : cdpr_fast.robot.Robot
+        A rigid-platform robot (only its data is read).
+    pose : array_like, shape (6,)
+        ``[x, y, z, rx, ry, rz]`` [m, rad].
+    """
+
+    def __init__(self, robot: Any, pose: FloatArray) -> None:
+        from scipy.spatial.transform import Rotation
+
+        pose = np.asarray(pose, dtype=float)
+        rot = Rotation.from_rotvec(np.array(pose[3:])).as_matrix()
+        self.m = m = int(robot.m)
+        self.lever = np.asarray(robot.attachments) @ rot.T
+        d = pose[:3] + self.lever - np.asarray(robot.exit_points)
+        self.x_target = np.hypot(d[:, 0], d[:, 1])
+        self.z_target = d[:, 2]
+        self.chord = np.linalg.norm(d, axis=1)
+        self.u = np.column_stack([d[:, :2] / self.x_target[:, None], np.zeros(m)])
+        self.w = np.asarray(robot.weight_per_length, dtype=float)
+        self.ea = np.asarray(robot.axial_stiffness, dtype=float)
+        self.tau_min = np.asarray(robot.tension_min, dtype=float)
+        self.tau_max = np.asarray(robot.tension_max, dtype=float)
+        self.has_max = np.isfinite(self.tau_max)
+        weight = float(robot.platform.mass * robot.gravity)
+        com = rot @ np.asarray(robot.platform.center_of_mass, dtype=float)
+        gravity = np.array([0.0, 0.0, -weight])
+        self.w_ext = np.concatenate([gravity, np.cross(com, gravity)])
+        radius = float(np.max(np.linalg.norm(robot.attachments, axis=1)))
+        self.wrench_scale = np.array([weight] * 3 + [weight * radius] * 3)
+        self.f_s = weight / m
+        self.k_s = self.ea / self.chord
+        e_z = np.array([0.0, 0.0, 1.0])
+        # Wrench of the cable forces on the platform, f_i = -(Fx_i u_i + Fz_i e_z): W_x Fx + W_z Fz.
+        self.w_x = -np.vstack([self.u.T, np.cross(self.lever, self.u).T])
+        self.w_z = -np.vstack([np.tile(e_z, (m, 1)).T, np.cross(self.lever, e_z).T])
+
+    def _unpack(self, v: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        m = self.m
+        return v[:m] * self.f_s, v[m : 2 * m] * self.f_s, v[2 * m :] * self.chord
+
+    def start(self) -> FloatArray:
+        """Scaled start vector from the straight-cable solution."""
+        e = np.column_stack([self.u[:, :2] * self.x_target[:, None], self.z_target])
+        e /= self.chord[:, None]
+        structure = -np.vstack([e.T, np.cross(self.lever, e).T])
+        tau = np.linalg.lstsq(structure, -self.w_ext, rcond=None)[0]
+        tau = np.clip(tau, self.tau_min, self.tau_max)
+        l0 = self.chord / (1.0 + tau / self.ea)
+        fx, fz = tau * self.x_target / self.chord, tau * self.z_target / self.chord
+        return np.concatenate([fx / self.f_s, fz / self.f_s, l0 / self.chord])
+
+    def objective(self, v: FloatArray) -> float:
+        """``sum (tau_B / F_s)^2``."""
+        f = v[: 2 * self.m]
+        return float(f @ f)
+
+    def objective_grad(self, v: FloatArray) -> FloatArray:
+        """Gradient of :meth:`objective`."""
+        g = 2.0 * v
+        g[2 * self.m :] = 0.0
+        return g
+
+    def equalities(self, v: FloatArray) -> FloatArray:
+        """End-point errors (as forces, over F_s) and the wrench (over the weight scales)."""
+        fx, fz, l0 = self._unpack(v)
+        c = elastic_catenary(fx, fz, l0, self.w, self.ea)
+        scale = self.k_s / self.f_s
+        wrench = (self.w_x @ fx + self.w_z @ fz + self.w_ext) / self.wrench_scale
+        return np.concatenate(
+            [(c["x"] - self.x_target) * scale, (c["z"] - self.z_target) * scale, wrench]
+        )
+
+    def equalities_jac(self, v: FloatArray) -> FloatArray:
+        """Jacobian of :meth:`equalities` (analytic, physics.md §2.4)."""
+        m = self.m
+        fx, fz, l0 = self._unpack(v)
+        c = elastic_catenary(fx, fz, l0, self.w, self.ea)
+        i = np.arange(m)
+        k = self.k_s
+        jac = np.zeros((2 * m + 6, 3 * m))
+        jac[i, i], jac[i, m + i] = c["cxx"] * k, c["cxz"] * k
+        jac[m + i, i], jac[m + i, m + i] = c["cxz"] * k, c["czz"] * k
+        jac[i, 2 * m + i] = c["dx_dl0"] * self.chord * k / self.f_s
+        jac[m + i, 2 * m + i] = c["dz_dl0"] * self.chord * k / self.f_s
+        jac[2 * m :, :m] = self.w_x * self.f_s / self.wrench_scale[:, None]
+        jac[2 * m :, m : 2 * m] = self.w_z * self.f_s / self.wrench_scale[:, None]
+        return jac
+
+    def inequalities(self, v: FloatArray) -> FloatArray:
+        """``(tau_B^2 - tau_min^2) / F_s^2 >= 0`` and ``(tau_max^2 - tau_A^2) / F_s^2 >= 0``."""
+        fx, fz, l0 = self._unpack(v)
+        fa = fz - self.w * l0
+        lower = (fx**2 + fz**2 - self.tau_min**2) / self.f_s**2
+        upper = (self.tau_max**2 - fx**2 - fa**2) / self.f_s**2
+        return np.concatenate([lower, upper[self.has_max]])
+
+    def inequalities_jac(self, v: FloatArray) -> FloatArray:
+        """Jacobian of :meth:`inequalities`."""
+        m = self.m
+        fx, fz, l0 = self._unpack(v)
+        fa = fz - self.w * l0
+        i = np.arange(m)
+        lower = np.zeros((m, 3 * m))
+        lower[i, i], lower[i, m + i] = 2.0 * fx / self.f_s, 2.0 * fz / self.f_s
+        upper = np.zeros((m, 3 * m))
+        upper[i, i], upper[i, m + i] = -2.0 * fx / self.f_s, -2.0 * fa / self.f_s
+        upper[i, 2 * m + i] = 2.0 * fa * self.w * self.chord / self.f_s**2
+        return np.vstack([lower, upper[self.has_max]])
+
+    def solve(self, minimize: Callable[..., Any], maxiter: int = SLSQP_MAXITER) -> SlsqpSolution:
+        """Run SLSQP from :meth:`start`.
+
+        Parameters
+        ----------
+        minimize : callable
+            ``scipy.optimize.minimize``.
+        maxiter : int, optional
+            SLSQP iteration limit.
+
+        Returns
+        -------
+        SlsqpSolution
+        """
+        m = self.m
+        lower = np.concatenate([np.full(m, 1e-9), np.full(m, -np.inf), np.full(m, 1e-6)])
+        bounds = [(lo if np.isfinite(lo) else None, None) for lo in lower]
+        constraints = [
+            {"type": "eq", "fun": self.equalities, "jac": self.equalities_jac},
+            {"type": "ineq", "fun": self.inequalities, "jac": self.inequalities_jac},
+        ]
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            sol = minimize(
+                self.objective,
+                self.start(),
+                jac=self.objective_grad,
+                method="SLSQP",
+                bounds=bounds,
+                constraints=constraints,
+                options={"ftol": SLSQP_FTOL, "maxiter": maxiter},
+            )
+            violation = max(
+                float(np.max(np.abs(self.equalities(sol.x)))),
+                float(-np.min(self.inequalities(sol.x))),
+            )
+            fx, fz, l0 = self._unpack(sol.x)
+            c = elastic_catenary(fx, fz, l0, self.w, self.ea)
+        feasible = bool(np.isfinite(violation) and violation <= SLSQP_FEASIBLE_TOL)
+        return SlsqpSolution(
+            tensions=c["tau_b"],
+            tensions_exit=c["tau_a"],
+            unstrained_lengths=l0,
+            success=bool(sol.success),
+            feasible=feasible,
+            nit=int(sol.nit),
+            max_violation=violation,
+            max_length_ratio=float(np.max(l0 / self.chord)),
+        )
+
+
+@dataclass(frozen=True, kw_only=True)
+class MoorPyForward:
+    """MoorPy's equilibrium of one load case in cdpr_fast's conventions (NaN if it failed)."""
+
+    position: FloatArray
+    rotation: FloatArray
+    tensions: FloatArray
+    ok: bool
+    note: str = ""
+
+
+def moorpy_forward(
+    moorpy: Any, robot: Any, l0: FloatArray, added_mass: float, wrench: FloatArray
+) -> MoorPyForward:
+    """Build the robot as a MoorPy system and solve its equilibrium (forward statics).
+
+    The model of tests/test_statics_moorpy.py (see its docstring): ``System(depth=1e4, rho=0,
+    g)``, one free Body at the home pose with the platform mass (plus ``added_mass``) at its COM,
+    no volume and ``f6Ext = wrench``; fixed Points at the exit points, body Points at the
+    attachments, one Line per cable with line type ``{m: rho, d_vol: 0, EA}`` and unstretched
+    length ``l0``. ``solveEquilibrium(tol=MOORPY_EQ_TOL)``; the result counts only if every
+    line ends on ProfileType 1 (no silent fallback). MoorPy's ``(roll, pitch, yaw)`` are SciPy's
+    extrinsic ``"xyz"`` Euler angles.
+
+    Parameters
+    ----------
+    moorpy : module
+        The ``moorpy`` package.
+    robot : cdpr_fast.robot.Robot
+    l0 : numpy.ndarray, shape (m,)
+        Unstrained lengths [m].
+    added_mass : float
+        Mass added at the COM [kg].
+    wrench : numpy.ndarray, shape (6,)
+        External force [N] and moment about the reference point [N m], world frame.
+
+    Returns
+    -------
+    MoorPyForward
+    """
+    from scipy.spatial.transform import Rotation
+
+    home = np.concatenate([robot.home_pose.position, robot.home_pose.rotation])
+    system = moorpy.System(depth=MOORPY_DEPTH, rho=0.0, g=float(robot.gravity))
+    body = system.addBody(
+        0,
+        home,
+        m=float(robot.platform.mass + added_mass),
+        v=0.0,
+        rCG=np.array(robot.platform.center_of_mass, dtype=float),
+        f6Ext=np.array(wrench, dtype=float),
+    )
+    for i in range(robot.m):
+        name = f"cable{i}"
+        system.lineTypes[name] = {
+            "name": name,
+            "m": float(robot.linear_density[i]),
+            "d_vol": 0.0,
+            "w": float(robot.weight_per_length[i]),
+            "EA": float(robot.axial_stiffness[i]),
+        }
+        a = system.addPoint(1, np.array(robot.exit_points[i], dtype=float))
+        b = system.addPoint(1, np.array(robot.attachments[i], dtype=float), body=body.number)
+        system.addLine(float(l0[i]), name, pointA=a.number, pointB=b.number)
+    nan = np.full(robot.m, math.nan)
+    saved_hook = sys.breakpointhook
+    sys.breakpointhook = _refuse_breakpoint
+    try:
+        system.initialize()
+        system.solveEquilibrium(tol=MOORPY_EQ_TOL, maxIter=200)
+    except Exception as exc:  # MoorPy's SolveError, LineError, CatenaryError, ...
+        return MoorPyForward(
+            position=nan[:3], rotation=nan[:3], tensions=nan, ok=False, note=str(exc)[:80]
+        )
+    finally:
+        sys.breakpointhook = saved_hook
+    types = [line.info.get("ProfileType") for line in system.lineList]
+    if any(t != 1 for t in types):
+        return MoorPyForward(
+            position=nan[:3], rotation=nan[:3], tensions=nan, ok=False, note=f"profiles {types}"
+        )
+    return MoorPyForward(
+        position=np.array(body.r6[:3]),
+        rotation=Rotation.from_euler("xyz", np.array(body.r6[3:])).as_rotvec(),
+        tensions=np.array([line.TB for line in system.lineList]),
+        ok=True,
+    )
+
+
+def _status_name(code: int) -> str:
+    """Name of a cdpr_fast batch status code (``"ok"``, ``"slack cable"``, ...)."""
+    try:
+        from cdpr_fast.errors import STATUS_MESSAGES
+    except ImportError:
+        return f"status {code}"
+    return STATUS_MESSAGES.get(code, f"status {code}")
+
+
+def _status_counts(status: npt.NDArray[np.int32]) -> str:
+    """``"ok 211, slack cable 421, ..."`` for a batch's status array."""
+    codes, counts = np.unique(status, return_counts=True)
+    return ", ".join(f"{_status_name(int(c))} {int(k)}" for c, k in zip(codes, counts, strict=True))
+
+
+def _quiet_batch(func: Callable[[], T]) -> Callable[[], T]:
+    """``func`` with the batch-failure warnings of cdpr_fast silenced (statuses are counted)."""
+
+    def run() -> T:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return func()
+
+    return run
+
+
+# --------------------------------------------------------------------------------------------
 # Sections
 # --------------------------------------------------------------------------------------------
 
@@ -522,6 +962,259 @@ def bench_catenary_big(cfg: Config) -> SectionResult:
     )
 
 
+def _timed_batch(
+    method: str, func: Callable[[], Any], solves: int, repeats: int, note: str = ""
+) -> tuple[Row, Any]:
+    """Time a cdpr_fast batch call (its failure warnings silenced) and count failed items."""
+    seconds, batch = median_time(_quiet_batch(func), repeats)
+    ok = np.asarray(batch.status == 0)
+    if not note and ok.any():
+        note = f"iterations median {np.median(batch.nit[ok]):g}"
+    failures = int((~ok).sum())
+    return Row(method=method, solves=solves, seconds=seconds, failures=failures, note=note), batch
+
+
+def _ratio_note(slow: Row, fast: Row, fast_one_thread: Row, what: str) -> str:
+    """``"ratio <slow> / <fast> = 123x per <what> (45x against one thread)"``."""
+    us, us_fast, us_one = slow.us_per_solve, fast.us_per_solve, fast_one_thread.us_per_solve
+    if not (us and us_fast and us_one):
+        return f"ratio {slow.method} / {fast.method}: n/a"
+    return (
+        f"ratio {slow.method.split(' (')[0]} / cdpr_fast batch = {us / us_fast:.0f}x per {what} "
+        f"({us / us_one:.0f}x against one thread)"
+    )
+
+
+def _bench_inverse_robot(cfg: Config, name: str, seed: int) -> SectionResult:
+    """Inverse statics of one example robot: cdpr_fast batch vs SciPy SLSQP."""
+    title = f"Inverse statics, sag-aware ({name})"
+    base = "cdpr_fast inverse_statics_batch (solved poses)"
+    robot, why = _load_robot(name)
+    if robot is None:
+        row = Row(method=base, solves=0, seconds=None, note=why)
+        return SectionResult(title=title, rows=[row], baseline=base)
+    from cdpr_fast import statics
+
+    poses = random_poses(robot, cfg.n_poses, seed)
+    row_all, batch_all = _timed_batch(
+        "cdpr_fast inverse_statics_batch (all poses)",
+        lambda: statics.inverse_statics_batch(robot, poses),
+        cfg.n_poses,
+        cfg.repeats,
+    )
+    rows = [row_all]
+    notes = [
+        f"{cfg.n_poses} random poses (seed {seed}): {_status_counts(batch_all.status)}",
+        f"{os.cpu_count()} logical CPUs; cdpr_fast timings median of {cfg.repeats} runs",
+    ]
+    solved = poses[batch_all.status == 0]
+    if len(solved) == 0:
+        return SectionResult(title=title, rows=rows, baseline=row_all.method, notes=notes)
+    row_base, batch = _timed_batch(
+        base, lambda: statics.inverse_statics_batch(robot, solved), len(solved), cfg.repeats
+    )
+    row_one, _ = _timed_batch(
+        "cdpr_fast inverse_statics_batch, 1 thread (solved)",
+        lambda: statics.inverse_statics_batch(robot, solved, parallel=False),
+        len(solved),
+        cfg.repeats,
+    )
+    row_spring, _ = _timed_batch(
+        "cdpr_fast inverse_statics_batch, spring (all poses)",
+        lambda: statics.inverse_statics_batch(robot, poses, model="spring"),
+        cfg.n_poses,
+        cfg.repeats,
+        note="straight massless cables, for scale",
+    )
+    rows += [row_base, row_one, row_spring]
+
+    try:
+        from scipy.optimize import minimize
+    except ImportError as exc:
+        rows.append(Row(method="scipy SLSQP", solves=0, seconds=None, note=str(exc)))
+        return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
+    n_sub = min(cfg.n_slsqp, len(solved))
+    slow_repeats = max(1, min(cfg.repeats, 3))
+
+    def slsqp_loop() -> list[SlsqpSolution]:
+        return [SlsqpInverse(robot, pose).solve(minimize) for pose in solved[:n_sub]]
+
+    seconds, sols = median_time(slsqp_loop, slow_repeats)
+    good = np.array([s.solved for s in sols])
+    diff, note = None, f"iterations median {np.median([s.nit for s in sols]):g}"
+    if good.any():
+        tau = np.array([s.tensions for s in sols])[good]
+        l0 = np.array([s.unstrained_lengths for s in sols])[good]
+        ref_tau = batch.tensions[:n_sub][good]
+        diff = float(np.max(np.abs(tau - ref_tau) / ref_tau))
+        dl0 = float(np.max(np.abs(l0 - batch.unstrained_lengths[:n_sub][good])))
+        note += f"; max |dL0| {dl0:.1e} m"
+    row_slsqp = Row(
+        method=f"scipy SLSQP, analytic gradients (ftol={SLSQP_FTOL:g})",
+        solves=n_sub,
+        seconds=seconds,
+        failures=int((~good).sum()),
+        max_rel_diff=diff,
+        note=note,
+    )
+    rows.append(row_slsqp)
+    notes += [
+        _ratio_note(row_slsqp, row_base, row_one, "pose")
+        + f"; SLSQP on the first {n_sub} solved poses, median of {slow_repeats} runs",
+        "max rel diff = max over poses and cables of |tau_B - tau_B,cdpr| / tau_B,cdpr",
+    ]
+
+    unsolved = np.flatnonzero(np.isin(batch_all.status, (2, 3)))[: cfg.n_slsqp_failed]
+    if unsolved.size:
+        parts = []
+        for k in unsolved:
+            t = SlsqpInverse(robot, poses[k]).solve(minimize)
+            found = (
+                f"min tau_B {float(np.min(t.tensions)):.3g} N, "
+                f"max L0/chord {t.max_length_ratio:.3g}"
+                if t.solved
+                else f"not solved ({t.nit} iterations)"
+            )
+            parts.append(f"pose {k} ({_status_name(int(batch_all.status[k]))}): {found}")
+        notes.append("SLSQP once on poses cdpr_fast did not solve: " + "; ".join(parts))
+    return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
+
+
+@section("inverse_statics")
+def bench_inverse_statics(cfg: Config) -> list[SectionResult]:
+    """Sag-aware inverse statics of R8 and CoGiRo: cdpr_fast batch vs SciPy SLSQP."""
+    return [
+        _bench_inverse_robot(cfg, name, cfg.seed + k)
+        for k, name in enumerate(("r8", "cogiro"), start=10)
+    ]
+
+
+def random_loads(n: int, seed: int) -> tuple[FloatArray, FloatArray]:
+    """Load cases for CoGiRo: even ones an added mass, odd ones an external wrench.
+
+    Added masses uniform in [0, 40] kg; wrenches: horizontal forces uniform in [-50, 50] N,
+    vertical in [-100, 50] N, moments in [-10, 10] N m.
+
+    Parameters
+    ----------
+    n : int
+        Number of load cases.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    added_masses : numpy.ndarray, shape (n,)
+    wrenches : numpy.ndarray, shape (n, 6)
+    """
+    rng = np.random.default_rng(seed)
+    is_mass = np.arange(n) % 2 == 0
+    masses = np.where(is_mass, rng.uniform(0.0, 40.0, n), 0.0)
+    force = np.column_stack([rng.uniform(-50.0, 50.0, (n, 2)), rng.uniform(-100.0, 50.0, n)])
+    moment = rng.uniform(-10.0, 10.0, (n, 3))
+    wrenches = np.where(is_mass[:, None], 0.0, np.column_stack([force, moment]))
+    return masses, wrenches
+
+
+@section("forward_statics")
+def bench_forward_statics(cfg: Config) -> SectionResult:
+    """Forward statics of CoGiRo under many loads: cdpr_fast batch vs MoorPy's equilibrium."""
+    title = "Forward statics, sag-aware (CoGiRo, L0 = chords at the home pose)"
+    base = "cdpr_fast forward_statics_batch"
+    robot, why = _load_robot("cogiro")
+    if robot is None:
+        row = Row(method=base, solves=0, seconds=None, note=why)
+        return SectionResult(title=title, rows=[row], baseline=base)
+    from cdpr_fast import statics
+
+    home = robot.home_pose
+    l0 = np.linalg.norm(robot.exit_points - home.transform(robot.attachments), axis=1)
+    seed = cfg.seed + 20
+    masses, wrenches = random_loads(cfg.n_loads, seed)
+
+    def batch_call(parallel: bool) -> Any:
+        return statics.forward_statics_batch(
+            robot, l0, wrenches=wrenches, added_masses=masses, initial_pose=home, parallel=parallel
+        )
+
+    row_base, batch = _timed_batch(base, lambda: batch_call(True), cfg.n_loads, cfg.repeats)
+    row_one, _ = _timed_batch(
+        f"{base}, 1 thread", lambda: batch_call(False), cfg.n_loads, cfg.repeats
+    )
+    rows = [row_base, row_one]
+    n_sub = min(cfg.n_moorpy, cfg.n_loads)
+    cdpr_error = _cdpr_error()
+
+    def scalar_loop() -> int:
+        failures = 0
+        for k in range(n_sub):
+            try:
+                statics.forward_statics(
+                    robot, l0, wrench=wrenches[k], added_mass=masses[k], initial_pose=home
+                )
+            except cdpr_error:
+                failures += 1
+        return failures
+
+    seconds, failures = median_time(scalar_loop, cfg.repeats)
+    rows.append(
+        Row(
+            method="cdpr_fast forward_statics, scalar calls (loop)",
+            solves=n_sub,
+            seconds=seconds,
+            failures=failures,
+        )
+    )
+    notes = [
+        f"{cfg.n_loads} load cases (seed {seed}), alternating added masses 0-40 kg and "
+        f"wrenches (|F_x|, |F_y| <= 50 N, F_z in [-100, 50] N, |M_k| <= 10 N m); "
+        f"statuses: {_status_counts(batch.status)}",
+        f"{os.cpu_count()} logical CPUs; cdpr_fast timings median of {cfg.repeats} runs",
+    ]
+    try:
+        import moorpy
+    except ImportError as exc:
+        rows.append(
+            Row(method="MoorPy solveEquilibrium", solves=n_sub, seconds=None, note=str(exc))
+        )
+        return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
+    slow_repeats = max(1, min(cfg.repeats, 3))
+
+    def moorpy_loop() -> list[MoorPyForward]:
+        return [moorpy_forward(moorpy, robot, l0, masses[k], wrenches[k]) for k in range(n_sub)]
+
+    seconds, mp = median_time(moorpy_loop, slow_repeats)
+    good = np.array([r.ok for r in mp]) & np.asarray(batch.status[:n_sub] == 0)
+    diff, note = None, ""
+    if good.any():
+        tau = np.array([r.tensions for r in mp])[good]
+        ref_tau = batch.tensions[:n_sub][good]
+        diff = float(np.max(np.abs(tau - ref_tau) / ref_tau))
+        poses = batch.poses[:n_sub][good]
+        dp = np.max(np.abs(np.array([r.position for r in mp])[good] - poses[:, :3]))
+        dr = np.max(np.abs(np.array([r.rotation for r in mp])[good] - poses[:, 3:]))
+        note = f"max |dp| {dp:.1e} m, max |drot| {dr:.1e} rad"
+    why_failed = sorted({r.note for r in mp if not r.ok})
+    if why_failed:
+        note += f" MoorPy failures: {why_failed}"
+    row_mp = Row(
+        method=f"MoorPy solveEquilibrium (tol={MOORPY_EQ_TOL:g})",
+        solves=n_sub,
+        seconds=seconds,
+        failures=sum(not r.ok for r in mp),
+        max_rel_diff=diff,
+        note=note,
+    )
+    rows.append(row_mp)
+    notes += [
+        _ratio_note(row_mp, row_base, row_one, "load case")
+        + f"; MoorPy (model built and solved per case) on the first {n_sub} cases, "
+        f"median of {slow_repeats} runs",
+        "max rel diff = max over cases and cables of |tau_B - tau_B,cdpr| / tau_B,cdpr",
+    ]
+    return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
+
+
 # --------------------------------------------------------------------------------------------
 # Command line
 # --------------------------------------------------------------------------------------------
@@ -554,6 +1247,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         help="cap on EA/(w L0) of the cases (inf: whole EA range, where MoorPy loses accuracy)",
     )
     parser.add_argument(
+        "--n-poses", type=int, default=1000, help="random poses per robot (inverse_statics)"
+    )
+    parser.add_argument(
+        "--n-slsqp", type=int, default=20, help="solved poses per robot timed with SciPy SLSQP"
+    )
+    parser.add_argument(
+        "--n-slsqp-failed",
+        type=int,
+        default=5,
+        help="poses cdpr_fast did not solve, tried once with SLSQP (inverse_statics; 0: none)",
+    )
+    parser.add_argument(
+        "--n-loads", type=int, default=200, help="load cases of CoGiRo (forward_statics)"
+    )
+    parser.add_argument(
+        "--n-moorpy", type=int, default=10, help="load cases (the first) solved with MoorPy"
+    )
+    parser.add_argument(
         "--sections",
         default=",".join(SECTIONS),
         help=f"comma-separated, from: {', '.join(SECTIONS)}",
@@ -565,6 +1276,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error(f"unknown section(s) {unknown}; choose from {list(SECTIONS)}")
     if args.n < 1 or args.n_loop < 1 or args.repeats < 1 or args.big < 1:
         parser.error("--n, --n-loop, --repeats and --big must be >= 1")
+    if min(args.n_poses, args.n_slsqp, args.n_loads, args.n_moorpy) < 1 or args.n_slsqp_failed < 0:
+        parser.error("--n-poses, --n-slsqp, --n-loads, --n-moorpy must be >= 1")
     cfg = Config(
         n=args.n,
         n_loop=args.n_loop,
@@ -572,12 +1285,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         big=args.big,
         seed=args.seed,
         ea_over_wl_max=args.ea_over_wl_max,
+        n_poses=args.n_poses,
+        n_slsqp=args.n_slsqp,
+        n_slsqp_failed=args.n_slsqp_failed,
+        n_loads=args.n_loads,
+        n_moorpy=args.n_moorpy,
     )
     print(_versions())
     print(f"{platform.platform()}, {os.cpu_count()} logical CPUs")
     t0 = time.perf_counter()
     for name in names:
-        print_section(SECTIONS[name](cfg))
+        out = SECTIONS[name](cfg)
+        for result in out if isinstance(out, list) else [out]:
+            print_section(result)
     print(f"\n(total {time.perf_counter() - t0:.1f} s)")
     return 0
 

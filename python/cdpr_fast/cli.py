@@ -132,7 +132,7 @@ def stiffness_data(robot: Robot, pose: Pose) -> dict[str, Any]:
     cat = inverse_statics(robot, pose, model="catenary")
     out: dict[str, Any] = {"robot": robot.name, "pose": pose.as_array()}
     for model in ("catenary", "spring", "spring-geometric"):
-        k = stiffness_matrix(robot, cat, model=model)  # type: ignore[arg-type]
+        k = stiffness_matrix(robot, cat, model=model)
         out[model] = {"matrix": k, "eigenvalues": np.linalg.eigvalsh(0.5 * (k + k.T))}
     return out
 

@@ -73,7 +73,7 @@ def core_robot(robot: Robot) -> Any:
         cached = _core.RobotCore(
             np.ascontiguousarray(robot.exit_points, dtype=np.float64),
             np.ascontiguousarray(robot.attachments, dtype=np.float64),
-            np.ascontiguousarray(robot.weight_per_length, dtype=np.float64),
+            np.ascontiguousarray(robot.linear_density, dtype=np.float64),
             np.ascontiguousarray(robot.axial_stiffness, dtype=np.float64),
             np.ascontiguousarray(robot.tension_min, dtype=np.float64),
             np.ascontiguousarray(robot.tension_max, dtype=np.float64),

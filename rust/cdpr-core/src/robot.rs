@@ -14,7 +14,10 @@ pub struct RobotCable {
     pub exit_point: Vector3<f64>,
     /// Attachment b, platform frame [m] (zero for a point platform).
     pub attachment: Vector3<f64>,
-    /// Weight per unstrained length `ρ g` [N/m].
+    /// Mass per unstrained length `ρ` [kg/m].
+    pub density: f64,
+    /// Weight per unstrained length `ρ g` [N/m]: computed by [`Robot::new`] from `density`
+    /// and the robot's gravity (a value given here is replaced).
     pub weight: f64,
     /// Axial rigidity EA [N].
     pub ea: f64,
@@ -58,18 +61,19 @@ impl Robot {
     /// # Errors
     /// [`CdprError::InvalidInput`] naming the field (`cables[i].ea`, `platform.mass`, …).
     pub fn new(
-        cables: Vec<RobotCable>,
+        mut cables: Vec<RobotCable>,
         platform: Platform,
         gravity: f64,
     ) -> Result<Self, CdprError> {
         if cables.is_empty() {
             return Err(CdprError::invalid("cables", 0.0, "a robot needs cables"));
         }
+        check_non_negative("gravity", gravity)?;
         for (i, c) in cables.iter().enumerate() {
             let f = |name: &str| format!("cables[{i}].{name}");
             check_vec(&f("exit_point"), &c.exit_point)?;
             check_vec(&f("attachment"), &c.attachment)?;
-            check_non_negative(&f("weight"), c.weight)?;
+            check_non_negative(&f("linear_density"), c.density)?;
             check_positive(&f("ea"), c.ea)?;
             check_non_negative(&f("tension_min"), c.tension_min)?;
             if c.tension_max.is_nan() || c.tension_max <= c.tension_min {
@@ -93,6 +97,9 @@ impl Robot {
             check_finite("platform.inertia", *v)?;
         }
         check_non_negative("gravity", gravity)?;
+        for c in &mut cables {
+            c.weight = c.density * gravity;
+        }
         Ok(Robot {
             cables,
             platform,

@@ -394,44 +394,62 @@ fn active_bounds(active: &[usize], m: usize) -> (Vec<usize>, Vec<usize>) {
     (lo, hi)
 }
 
-/// Tensions, and the cables at their lower and upper bounds.
-type TensionQp = (DVector<f64>, Vec<usize>, Vec<usize>);
+/// Tensions, the cables at their lower and upper bounds, and the wrench multipliers.
+struct TensionQp {
+    y: DVector<f64>,
+    lo: Vec<usize>,
+    hi: Vec<usize>,
+    lambda: DVector<f64>,
+}
 
-/// The tension QP: `min |τ|²` s.t. `A τ = b`, `τ ≥ τ_min`, `s_i τ_i ≤ t_i` (linearised
-/// `τ_A ≤ τ_max`). Moment rows are divided by the robot's length scale.
+/// The tension QP `min Σ ½ a_i (τ_i − τ⁰_i)² + τ⁰_i (τ_i − τ⁰_i)` (with `a = 1`:
+/// `min ½|τ|²`) s.t. `A τ = b`, `τ ≥ lower`, `slope_i τ_i ≤ rhs_i` (linearised `τ_A ≤ τ_max`).
+/// `a_i` is the diagonal Hessian of the Lagrangian along each cable's force curve. Solved as a
+/// minimum-norm problem in `z_i = √a_i (τ_i + (1 − a_i) τ⁰_i / a_i)`.
+#[allow(clippy::too_many_arguments)]
 fn tension_qp(
     robot: &Robot,
+    lower: &[f64],
     a: &DMatrix<f64>,
     b: &DVector<f64>,
     hi_slope: &[f64],
     hi_rhs: &[f64],
+    hess: &[f64],
+    tau0: &[f64],
 ) -> Result<TensionQp, CdprError> {
     let m = robot.m();
+    // y = s z + o
+    let sc: Vec<f64> = hess.iter().map(|h| 1.0 / h.sqrt()).collect();
+    let off: Vec<f64> = (0..m)
+        .map(|i| -(1.0 - hess[i]) * tau0[i] / hess[i])
+        .collect();
+    let az = DMatrix::from_fn(a.nrows(), m, |r, i| a[(r, i)] * sc[i]);
+    let bz = b - a * DVector::from_column_slice(&off);
     let c = DMatrix::from_fn(2 * m, m, |j, i| {
         if j < m {
             if i == j {
-                1.0
+                sc[i]
             } else {
                 0.0
             }
         } else if i == j - m {
-            -hi_slope[i]
+            -hi_slope[i] * sc[i]
         } else {
             0.0
         }
     });
     let d = DVector::from_fn(2 * m, |j, _| {
         if j < m {
-            robot.cables()[j].tension_min
+            lower[j] - off[j]
         } else {
-            -hi_rhs[j - m]
+            -hi_rhs[j - m] + hi_slope[j - m] * off[j - m]
         }
     });
     // Drop the rows of infinite upper bounds.
     let keep: Vec<usize> = (0..2 * m).filter(|&j| d[j].is_finite()).collect();
     let c = c.select_rows(keep.iter());
     let d = d.select_rows(keep.iter());
-    let sol = min_norm(a, b, &c, &d).map_err(|e| {
+    let sol = min_norm(&az, &bz, &c, &d).map_err(|e| {
         let e = match e {
             QpError::Infeasible { violated, active } => QpError::Infeasible {
                 violated: keep[violated],
@@ -441,9 +459,20 @@ fn tension_qp(
         };
         qp_error(robot, e, m)
     })?;
+    // Multipliers of the wrench equations: z = A_zᵀ λ + Σ u_j n_j.
+    let mut r = sol.y.clone();
+    for (&j, &u) in sol.active.iter().zip(&sol.multipliers) {
+        r -= c.row(j).transpose() * u;
+    }
+    let lambda = az
+        .transpose()
+        .svd(true, true)
+        .solve(&r, 1e-12)
+        .unwrap_or_else(|_| DVector::zeros(a.nrows()));
+    let y = DVector::from_fn(m, |i, _| sc[i] * sol.y[i] + off[i]);
     let active: Vec<usize> = sol.active.iter().map(|&j| keep[j]).collect();
     let (lo, hi) = active_bounds(&active, m);
-    Ok((sol.y, lo, hi))
+    Ok(TensionQp { y, lo, hi, lambda })
 }
 
 /// Rows of the wrench equations: force rows and (rigid) moment rows scaled by 1/L.
@@ -536,7 +565,18 @@ pub fn inverse(
         a.set_column(i, &column(robot, &(-g.dir), &g.lever));
     }
     let tmax: Vec<f64> = robot.cables().iter().map(|c| c.tension_max).collect();
-    let (tau0, lo0, hi0) = tension_qp(robot, &a, &b, &vec![1.0; m], &tmax)?;
+    let tmin: Vec<f64> = robot.cables().iter().map(|c| c.tension_min).collect();
+    let qp0 = tension_qp(
+        robot,
+        &tmin,
+        &a,
+        &b,
+        &vec![1.0; m],
+        &tmax,
+        &vec![1.0; m],
+        &vec![0.0; m],
+    )?;
+    let (tau0, lo0, hi0) = (qp0.y, qp0.lo, qp0.hi);
     if model == Model::Spring {
         let cables: Vec<CableStatics> = geo
             .iter()
@@ -563,16 +603,38 @@ pub fn inverse(
         curve_point(&geo[i].plane, c.weight, c.ea, tau, start, &opts.cable)
             .map_err(|e| e.in_field(&format!("cables[{i}].")))
     };
+    // Lowest admissible tension of each cable: tension_min, raised to just above the lowest
+    // tension its catenary can have at this span when tension_min lies below it.
+    let mut lower = tmin.clone();
+    let raise = |i: usize, lower: &mut Vec<f64>| -> Result<bool, CdprError> {
+        let c = &robot.cables()[i];
+        let knee = min_tension(&geo[i].plane, c.weight, c.ea, &opts.cable)
+            .map_err(|e| e.in_field(&format!("cables[{i}].")))?;
+        let new = (KNEE_MARGIN * knee).max(c.tension_min);
+        if new > lower[i] * (1.0 + 1e-12) {
+            lower[i] = new;
+            Ok(true)
+        } else {
+            Ok(false)
+        }
+    };
     let mut tau = tau0.clone();
-    for (i, c) in robot.cables().iter().enumerate() {
-        tau[i] = tau[i].max(c.tension_min);
-    }
     let mut pts: Vec<CurvePoint> = Vec::with_capacity(m);
     for i in 0..m {
-        pts.push(curve(i, tau[i], None)?);
+        tau[i] = tau[i].max(lower[i]);
+        let p = match curve(i, tau[i], None) {
+            Ok(p) => p,
+            Err(CdprError::Slack { .. }) if raise(i, &mut lower)? => {
+                tau[i] = tau[i].max(lower[i]);
+                curve(i, tau[i], None)?
+            }
+            Err(e) => return Err(e),
+        };
+        pts.push(p);
     }
     let mut iterations = 0;
     let mut bounds = (Vec::new(), Vec::new());
+    let mut lambda: Option<DVector<f64>> = None;
     let mut converged = false;
     while iterations < opts.max_iter {
         iterations += 1;
@@ -597,8 +659,30 @@ pub fn inverse(
                 rhs[i] = c.tension_max - s.tau_a + dta * tau[i];
             }
         }
-        let (y, lo, hi) = tension_qp(robot, &a, &bl, &slope, &rhs)?;
-        bounds = (lo, hi);
+        // Diagonal Hessian of the Lagrangian: 1 − λᵀ d²wᵢ/dτᵢ² (the force curves' curvature,
+        // by differences of the tangents), kept positive; without it the iteration can cycle
+        // near strongly curved (slack-ish) cables.
+        let mut hess = vec![1.0; m];
+        if let Some(lam) = &lambda {
+            for i in 0..m {
+                let s = &pts[i].state;
+                let t = &pts[i].tangent;
+                let dt = 1e-6 * tau[i].max(1e-3);
+                let start = (s.fx + dt * t[0], s.fz + dt * t[1], s.cable.l0 + dt * t[2]);
+                if let Ok(p2) = curve(i, tau[i] + dt, Some(start)) {
+                    let g = &geo[i];
+                    let d1 = column(robot, &(-g.plane.to_world(t[0], t[1])), &g.lever);
+                    let t2 = &p2.tangent;
+                    let d2 = column(robot, &(-g.plane.to_world(t2[0], t2[1])), &g.lever);
+                    let curv = (d2 - d1) / dt;
+                    hess[i] = (1.0 - lam.dot(&curv)).max(0.05);
+                }
+            }
+        }
+        let qp = tension_qp(robot, &lower, &a, &bl, &slope, &rhs, &hess, tau.as_slice())?;
+        let y = qp.y;
+        lambda = Some(qp.lambda);
+        bounds = (qp.lo, qp.hi);
         // Step along y − τ, halving while a curve point cannot be solved.
         let dir = &y - &tau;
         let mut alpha = 1.0;
@@ -625,12 +709,29 @@ pub fn inverse(
                 Err(e) if alpha < 1e-6 => return Err(e),
                 Err(_) => alpha *= 0.5,
             }
+            if alpha == 0.5 {
+                // The full step failed: a cable asked for a tension below its catenary's
+                // minimum raises its lower bound to it, and the QP is solved again.
+                let mut changed = false;
+                for i in 0..m {
+                    if y[i] < tau[i] && curve(i, y[i], None).is_err() {
+                        changed |= raise(i, &mut lower)?;
+                    }
+                }
+                if changed {
+                    break;
+                }
+            }
         }
         let Some(p) = new_pts else {
+            if alpha == 0.5 {
+                continue; // bounds raised: re-solve the QP from the same point
+            }
             break;
         };
         pts = p;
         tau += &dir * alpha;
+
         let cables: Vec<CableStatics> = (0..m)
             .map(|i| catenary_cable(&geo[i], &pts[i].state))
             .collect();
@@ -662,6 +763,101 @@ pub fn inverse(
         at_min: bounds.0,
         at_max: bounds.1,
     })
+}
+
+/// A cable whose `tension_min` lies below the lowest tension its catenary can have at the
+/// span gets this multiple of that minimum as its lower bound (the force curve is singular at
+/// the minimum itself, where the tension no longer changes with the length).
+pub const KNEE_MARGIN: f64 = 1.05;
+
+/// The lowest tension at B that a cable spanning `plane` can have, over all unstrained lengths
+/// (longer cables hang deeper and B carries more of their weight), by Illinois regula falsi on
+/// `dτ_B/dl0 = 0`.
+///
+/// # Errors
+/// [`CdprError::NotConverged`] if the minimum cannot be bracketed.
+pub fn min_tension(
+    plane: &CablePlane,
+    weight: f64,
+    ea: f64,
+    opts: &SolveOptions,
+) -> Result<f64, CdprError> {
+    let (x, z) = (plane.x, plane.z);
+    let chord = x.hypot(z);
+    if weight == 0.0 || (x == 0.0 && z < 0.0) {
+        return Ok(0.0); // a weightless or hanging vertical cable can reach zero tension
+    }
+    if x == 0.0 {
+        return Ok(weight * chord); // standing vertical: carries its own weight
+    }
+    let slope = |l0: f64| -> Result<(f64, f64), CdprError> {
+        let cable = Cable::new(l0, weight, ea)?;
+        let s = solve_from(x, z, &cable, opts, None)?.state;
+        let df = -s
+            .flexibility()
+            .try_inverse()
+            .ok_or_else(|| CdprError::Degenerate {
+                context: "singular flexibility".into(),
+            })?
+            * s.dendpoint_dl0();
+        Ok(((s.fx * df[0] + s.fz * df[1]) / s.tau_b, s.tau_b))
+    };
+    let not_found = || CdprError::NotConverged {
+        what: "lowest catenary tension".into(),
+        iterations: 0,
+        residual: f64::NAN,
+    };
+    let mut a = chord;
+    let mut ga = slope(a)?.0;
+    for _ in 0..60 {
+        if ga < 0.0 {
+            break;
+        }
+        a *= 0.9;
+        ga = slope(a)?.0;
+    }
+    let mut b = 1.5 * chord;
+    let mut gb = slope(b)?.0;
+    for _ in 0..40 {
+        if gb > 0.0 {
+            break;
+        }
+        b *= 2.0;
+        gb = slope(b)?.0;
+    }
+    if !(ga < 0.0 && gb > 0.0) {
+        return Err(not_found());
+    }
+    let mut side = 0;
+    for _ in 0..200 {
+        let mut c = (a * gb - b * ga) / (gb - ga);
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b); // degenerate secant (a stale end halved to nothing): bisect
+        }
+        let (gc, tc) = slope(c)?;
+        if gc == 0.0 {
+            return Ok(tc);
+        }
+        if gc < 0.0 {
+            a = c;
+            ga = gc;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = c;
+            gb = gc;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        }
+        if (b - a) <= 1e-10 * b {
+            return Ok(slope(0.5 * (a + b))?.1);
+        }
+    }
+    Err(not_found())
 }
 
 /// Evaluate the cables at `pose` for fixed unstrained lengths (forward problem, one pose).
@@ -779,6 +975,9 @@ pub fn forward(
             alpha *= 0.5;
         }
         let Some((p, c, e, rt, rtn)) = accepted else {
+            // No decrease possible: the residual is at its round-off floor (the cable forces
+            // are known to ~eps EA/τ). Accept it there, never far from equilibrium.
+            converged = rn <= 1e3 * opts.rtol * scale;
             break;
         };
         let step = alpha * (dp.norm() + dt.norm() * robot.length_scale());
@@ -896,4 +1095,26 @@ pub fn is_stable(robot: &Robot, st: &Statics) -> Result<bool, CdprError> {
     let k = cartesian(robot, st, model)?;
     let ks = (&k + k.transpose()) * 0.5;
     Ok(ks.cholesky().is_some())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lowest_tension_of_a_sagging_cable_is_a_minimum_over_lengths() {
+        let plane = CablePlane::new(&Vector3::zeros(), &Vector3::new(1.103, 0.0, -1.298)).unwrap();
+        let opts = SolveOptions::default();
+        let tmin = min_tension(&plane, 0.981, 1e5, &opts).unwrap();
+        let chord = 1.103f64.hypot(1.298);
+        for f in [1.0, 1.1, 1.2, 1.3, 1.4, 1.6, 2.0] {
+            let c = Cable::new(f * chord, 0.981, 1e5).unwrap();
+            let t = solve_from(1.103, -1.298, &c, &opts, None)
+                .unwrap()
+                .state
+                .tau_b;
+            assert!(t >= tmin * (1.0 - 1e-12), "{f}: {t} < {tmin}");
+        }
+        assert!(tmin > 0.4 && tmin < 0.47, "{tmin}");
+    }
 }

@@ -38,7 +38,8 @@ fn r8(rho: f64) -> Robot {
         .map(|(a, b)| RobotCable {
             exit_point: *a,
             attachment: *b,
-            weight: rho * 9.81,
+            density: rho,
+            weight: 0.0,
             ea: 1e5,
             tension_min: 1.0,
             tension_max: 1e4,
@@ -80,7 +81,8 @@ fn cogiro() -> Robot {
         .map(|(a, b)| RobotCable {
             exit_point: *a,
             attachment: *b,
-            weight: 0.064 * 9.81,
+            density: 0.064,
+            weight: 0.0,
             ea: 100e9 * 8.2051e-6,
             tension_min: 100.0,
             tension_max: 5000.0,

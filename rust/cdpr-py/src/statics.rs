@@ -26,14 +26,14 @@ fn v3(s: &[f64], i: usize) -> Vector3<f64> {
 #[pymethods]
 impl PyRobot {
     #[new]
-    #[pyo3(signature = (exit_points, attachments, weight, ea, tension_min, tension_max, *,
+    #[pyo3(signature = (exit_points, attachments, linear_density, ea, tension_min, tension_max, *,
                         rigid, mass, center_of_mass, inertia, gravity))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         exit_points: PyReadonlyArray2<'_, f64>,
         attachments: PyReadonlyArray2<'_, f64>,
-        weight: PyReadonlyArray1<'_, f64>,
+        linear_density: PyReadonlyArray1<'_, f64>,
         ea: PyReadonlyArray1<'_, f64>,
         tension_min: PyReadonlyArray1<'_, f64>,
         tension_max: PyReadonlyArray1<'_, f64>,
@@ -43,11 +43,11 @@ impl PyRobot {
         inertia: [[f64; 3]; 3],
         gravity: f64,
     ) -> PyResult<Self> {
-        let m = weight.len()?;
+        let m = linear_density.len()?;
         let a = exit_points.as_slice()?;
         let b = attachments.as_slice()?;
         let (w, e, lo, hi) = (
-            weight.as_slice()?,
+            linear_density.as_slice()?,
             ea.as_slice()?,
             tension_min.as_slice()?,
             tension_max.as_slice()?,
@@ -69,7 +69,8 @@ impl PyRobot {
             .map(|i| RobotCable {
                 exit_point: v3(a, i),
                 attachment: v3(b, i),
-                weight: w[i],
+                density: w[i],
+                weight: 0.0,
                 ea: e[i],
                 tension_min: lo[i],
                 tension_max: hi[i],
@@ -105,7 +106,7 @@ impl PyRobot {
     }
 }
 
-fn model(py: Python<'_>, name: &str) -> PyResult<Model> {
+pub(crate) fn model_of(py: Python<'_>, name: &str) -> PyResult<Model> {
     match name {
         "catenary" => Ok(Model::Catenary),
         "spring" => Ok(Model::Spring),
@@ -120,7 +121,7 @@ fn model(py: Python<'_>, name: &str) -> PyResult<Model> {
     }
 }
 
-fn pose_of(p: &[f64], i: usize) -> Result<Pose, CdprError> {
+pub(crate) fn pose_of(p: &[f64], i: usize) -> Result<Pose, CdprError> {
     Pose::new(v3(p, 2 * i), v3(p, 2 * i + 1)).map_err(|e| match e {
         CdprError::InvalidInput {
             field,
@@ -135,7 +136,7 @@ fn pose_of(p: &[f64], i: usize) -> Result<Pose, CdprError> {
     })
 }
 
-fn loads_of(wrench: &[f64], added_mass: &[f64], i: usize) -> Result<Load, CdprError> {
+pub(crate) fn load_of(wrench: &[f64], added_mass: &[f64], i: usize) -> Result<Load, CdprError> {
     let w = Vector6::from_column_slice(&wrench[6 * i..6 * i + 6]);
     for k in 0..6 {
         cdpr_core::error::check_finite("wrench", w[k])?;
@@ -263,7 +264,7 @@ pub fn inverse_statics<'py>(
     max_iter: u32,
     rtol: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mdl = self::model(py, model)?;
+    let mdl = model_of(py, model)?;
     let p = poses.as_slice()?;
     let (w, am) = (wrench.as_slice()?, added_mass.as_slice()?);
     let n = p.len() / 6;
@@ -272,7 +273,7 @@ pub fn inverse_statics<'py>(
     let items = run(py, threads, || {
         map_indexed(n, parallel, |k| {
             let pose = pose_of(p, k)?;
-            let load = loads_of(w, am, k)?;
+            let load = load_of(w, am, k)?;
             let st = inverse(r, &pose, mdl, &load, &opts)?;
             let stab = is_stable(r, &st).unwrap_or(false);
             Ok((st, stab))
@@ -304,7 +305,7 @@ pub fn forward_statics<'py>(
     max_iter: u32,
     rtol: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mdl = self::model(py, model)?;
+    let mdl = model_of(py, model)?;
     let l0 = unstrained_lengths.as_slice()?;
     let (w, am) = (wrench.as_slice()?, added_mass.as_slice()?);
     let init = pose_of(initial.as_slice()?, 0).map_err(|e| to_pyerr(py, e.in_field("initial_")))?;
@@ -313,7 +314,7 @@ pub fn forward_statics<'py>(
     let opts = options(max_iter, rtol);
     let items = run(py, threads, || {
         map_indexed(n, parallel, |k| {
-            let load = loads_of(w, am, k)?;
+            let load = load_of(w, am, k)?;
             let st = forward(r, l0, mdl, &load, &init, &opts)?;
             let stab = is_stable(r, &st)?;
             Ok((st, stab))
@@ -342,7 +343,7 @@ pub fn stiffness_matrix<'py>(
     statics_model: &str,
     model: &str,
 ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-    let smodel = self::model(py, statics_model)?;
+    let smodel = model_of(py, statics_model)?;
     let kmodel = match model {
         "catenary" => StiffnessModel::Catenary,
         "spring" => StiffnessModel::Spring,
@@ -370,7 +371,7 @@ pub fn stiffness_matrix<'py>(
     }
     let r = &robot.inner;
     let p = pose_of(pose.as_slice()?, 0).map_err(|e| to_pyerr(py, e))?;
-    let load = loads_of(wrench.as_slice()?, &[added_mass], 0).map_err(|e| to_pyerr(py, e))?;
+    let load = load_of(wrench.as_slice()?, &[added_mass], 0).map_err(|e| to_pyerr(py, e))?;
     let st = from_parts(
         r,
         &p,
