@@ -8,13 +8,19 @@ Modules
 catenary
     The elastic catenary of one heavy, extensible cable (end point, flexibility, inverse solve,
     3×3 stiffness, profiles), batched.
+robot, pose
+    Robot descriptions (TOML files, dataclasses) and platform poses.
+statics
+    Inverse and forward statics with sagging cables, Cartesian stiffness, pose error.
+dynamics
+    Dynamic stiffness, natural frequencies (Wittrick–Williams), FRFs, mode shapes.
 errors
     Exception and warning classes, batch status codes.
 """
 
 from __future__ import annotations
 
-from . import catenary, errors
+from . import catenary, dynamics, errors, statics
 from ._core import __version__
 from .errors import (
     CdprError,
@@ -26,10 +32,14 @@ from .errors import (
     InvalidConfigError,
     InvalidInputError,
     InvalidInputWarning,
+    ModelValidityWarning,
     SlackCableError,
 )
+from .pose import Pose
+from .robot import Cable, Platform, Robot
 
 __all__ = [
+    "Cable",
     "CdprError",
     "CdprWarning",
     "ConvergenceError",
@@ -39,8 +49,14 @@ __all__ = [
     "InvalidConfigError",
     "InvalidInputError",
     "InvalidInputWarning",
+    "ModelValidityWarning",
+    "Platform",
+    "Pose",
+    "Robot",
     "SlackCableError",
     "__version__",
     "catenary",
+    "dynamics",
     "errors",
+    "statics",
 ]

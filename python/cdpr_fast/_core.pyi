@@ -6,6 +6,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
+    "DsmCore",
     "RobotCore",
     "__version__",
     "catenary_check_spatial",
@@ -17,6 +18,7 @@ __all__ = [
     "catenary_state_batch",
     "forward_statics",
     "inverse_statics",
+    "platform_mass_matrix",
     "stiffness_matrix",
 ]
 
@@ -83,7 +85,7 @@ class RobotCore:
         cls,
         exit_points: _F,
         attachments: _F,
-        weight: _F,
+        linear_density: _F,
         ea: _F,
         tension_min: _F,
         tension_max: _F,
@@ -140,3 +142,42 @@ def stiffness_matrix(
     statics_model: str,
     model: str,
 ) -> _F: ...
+
+@final
+class DsmCore:
+    """The robot DSM at one catenary statics solution (optionally with FE chains)."""
+
+    def __new__(
+        cls,
+        robot: RobotCore,
+        pose: _F,
+        fx: _F,
+        fz: _F,
+        unstrained_lengths: _F,
+        wrench: _F,
+        added_mass: float,
+        *,
+        elements: int | None = None,
+    ) -> DsmCore: ...
+    @property
+    def dof(self) -> int: ...
+    def mass_matrix(self) -> _F: ...
+    def cable_parameters(self) -> dict[str, _F]: ...
+    def counts(
+        self, omegas: _F, *, fe: bool = False, parallel: bool = True
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
+    def undamped(self, omegas: _F, *, fe: bool = False, parallel: bool = True) -> _F: ...
+    def damped(
+        self,
+        omegas: _F,
+        *,
+        loss_factor: float = 0.0,
+        damp_tension: bool = False,
+        viscous: float = 0.0,
+        inverse: bool = False,
+        parallel: bool = True,
+    ) -> NDArray[np.complex128]: ...
+    def cable_blocks(self, omegas: _F, *, fe: bool = False) -> _F: ...
+    def cable_counts(self, omegas: _F) -> NDArray[np.int64]: ...
+
+def platform_mass_matrix(robot: RobotCore, pose: _F, added_mass: float) -> _F: ...

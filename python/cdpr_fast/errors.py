@@ -67,6 +67,10 @@ class ConvergenceWarning(CdprWarning):
     """Some items of a batch failed to converge (or a result is poorly conditioned)."""
 
 
+class ModelValidityWarning(CdprWarning):
+    """A result leaves the validity range of a model assumption (e.g. no axial inertia)."""
+
+
 class InvalidInputWarning(CdprWarning):
     """Some items of a batch had invalid inputs; their outputs are NaN."""
 
@@ -105,5 +109,6 @@ __all__ = [
     "InvalidConfigError",
     "InvalidInputError",
     "InvalidInputWarning",
+    "ModelValidityWarning",
     "SlackCableError",
 ]

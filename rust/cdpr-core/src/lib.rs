@@ -7,7 +7,9 @@
 #![warn(missing_docs)]
 
 pub mod catenary;
+pub mod dsm;
 pub mod error;
+pub mod fe_chain;
 pub mod parallel;
 pub mod qp;
 pub mod robot;

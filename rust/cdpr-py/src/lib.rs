@@ -16,6 +16,7 @@ use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+mod dynamics;
 mod statics;
 
 /// Map a core error to the matching `cdpr_fast.errors` exception, once for the whole binding.
@@ -280,6 +281,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(catenary_spatial_batch, m)?)?;
     m.add_function(wrap_pyfunction!(catenary_profile_batch, m)?)?;
     m.add_class::<statics::PyRobot>()?;
+    m.add_class::<dynamics::PyDsm>()?;
+    m.add_function(wrap_pyfunction!(dynamics::platform_mass_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(statics::inverse_statics, m)?)?;
     m.add_function(wrap_pyfunction!(statics::forward_statics, m)?)?;
     m.add_function(wrap_pyfunction!(statics::stiffness_matrix, m)?)?;

@@ -1,0 +1,622 @@
+//! Dynamic stiffness of sagging cables and of the robot (physics notes §4–5).
+//!
+//! Each cable is described in its chord frame `(e_c, e_n, e_v)` by the linear theory of Irvine &
+//! Caughey (1974) / Starossek (1991): uniform dynamic tension, no axial inertia. The clamped–free
+//! 3×3 dynamic stiffness at B (A clamped) is assembled into the robot's dynamic stiffness
+//! `K_R(ω) = Σ Gᵢᵀ R_c K_B R_cᵀ Gᵢ + [[0,0],[0,K_geo]] − ω² M_p`, whose zeros are the natural
+//! frequencies. The Wittrick–Williams count `J(ω) = Σ J0ᵢ(ω) + s{K_R(ω)}` gives the number of
+//! natural frequencies below ω without missing any at the cables' poles.
+//!
+//! All functions are generic over the scalar: `f64` for undamped evaluations (counts, modes) and
+//! `Complex<f64>` with loss factor or viscous damping (FRFs).
+
+use crate::error::CdprError;
+use crate::fe_chain::FeCable;
+use crate::robot::{skew, Robot};
+use crate::statics::{gravity_of, CableStatics, Statics};
+use nalgebra::{ComplexField, DMatrix, Matrix3, Vector3};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// Damping of the cables.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Damping {
+    /// Loss factor η applied to EA (EA → EA(1 + iη)) [-].
+    pub loss_factor: f64,
+    /// Also apply the loss factor to the static tension T (damps the transverse modes).
+    pub tension: bool,
+    /// Viscous damping per unit length c [N s/m²] (ω̄² = l² (m ω² − i c ω)/T).
+    pub viscous: f64,
+}
+
+/// Parameters of one cable in its chord frame, built from a statics solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DsmCable {
+    /// Columns `e_c` (chord A→B), `e_n` (upward normal in the vertical plane), `e_v`.
+    pub frame: Matrix3<f64>,
+    /// Lever arm `r_i` [m].
+    pub lever: Vector3<f64>,
+    /// Force of the cable on the platform [N] (for the geometric term).
+    pub force: Vector3<f64>,
+    /// Chord length l [m].
+    pub l: f64,
+    /// Chord tension at mid-arc T [N].
+    pub tension: f64,
+    /// Weight per length normal to the chord q = w cos θ [N/m].
+    pub q: f64,
+    /// Axial rigidity EA [N].
+    pub ea: f64,
+    /// Effective length L_e = l (1 + 8 (d/l)²) [m].
+    pub le: f64,
+    /// Irvine's parameter λ² [-].
+    pub lambda2: f64,
+    /// Mass per length m [kg/m].
+    pub mass: f64,
+}
+
+/// `(f(x)/x³, g(x)/x³, h(x)/x³)` with `f = 2 sin(x/2) − x cos(x/2)`,
+/// `g = (1 + x²/4) sin x − x`, `h = x cos x + (x²/4 − 1) sin x`; series for |x| < 1.
+fn fgh3<T: ComplexField<RealField = f64> + Copy>(x: T) -> (T, T, T) {
+    if x.modulus() < 1.0 {
+        fgh3_series(x)
+    } else {
+        fgh3_direct(x)
+    }
+}
+
+/// Taylor series of [`fgh3`] (12 terms: truncation below 1e-22 for |x| < 1).
+fn fgh3_series<T: ComplexField<RealField = f64> + Copy>(x: T) -> (T, T, T) {
+    let x2 = x * x;
+    let (mut f, mut g, mut h) = (T::zero(), T::zero(), T::zero());
+    let mut pow = T::one(); // x^{2(k−1)}
+    let mut fact = 6.0; // (2k+1)!
+    let mut four = 4.0; // 4^k
+    for k in 1..=12 {
+        let kf = k as f64;
+        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+        let a = -sign * 2.0 * kf / (four * fact);
+        let b = sign * (1.0 - kf * (2.0 * kf + 1.0) / 2.0) / fact;
+        let c = sign * kf * (3.0 - 2.0 * kf) / (2.0 * fact);
+        f += pow * T::from_real(a);
+        g += pow * T::from_real(b);
+        h += pow * T::from_real(c);
+        pow *= x2;
+        fact *= (2.0 * kf + 2.0) * (2.0 * kf + 3.0);
+        four *= 4.0;
+    }
+    (f, g, h)
+}
+
+/// Closed forms of [`fgh3`] (cancellation ~eps/|x|², fine for |x| ≥ 1).
+fn fgh3_direct<T: ComplexField<RealField = f64> + Copy>(x: T) -> (T, T, T) {
+    let half = x * T::from_real(0.5);
+    let x3 = x * x * x;
+    let (s, c) = (half.sin(), half.cos());
+    let (s1, c1) = (x.sin(), x.cos());
+    let x2q = x * x * T::from_real(0.25);
+    (
+        (s * T::from_real(2.0) - x * c) / x3,
+        ((T::one() + x2q) * s1 - x) / x3,
+        (x * c1 + (x2q - T::one()) * s1) / x3,
+    )
+}
+
+/// `x / sin x`, 1 at 0.
+fn x_over_sin<T: ComplexField<RealField = f64> + Copy>(x: T) -> T {
+    if x.modulus() == 0.0 {
+        T::one()
+    } else {
+        x / x.sin()
+    }
+}
+
+/// Entries of a cable's in-plane DSM: `(K_a, K_aψ, K_ww, K_vv, K_24)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CableDsm<T> {
+    /// Dynamic chord stiffness.
+    pub ka: T,
+    /// Sag coupling chord–normal.
+    pub kapsi: T,
+    /// Normal (in-plane transverse) stiffness at B.
+    pub kww: T,
+    /// Out-of-plane stiffness at B.
+    pub kvv: T,
+    /// Normal coupling between A and B of the free–free 4×4.
+    pub k24: T,
+}
+
+impl DsmCable {
+    /// Chord-frame parameters of a cable at a statics solution (physics notes §4.1).
+    ///
+    /// # Errors
+    /// [`CdprError::Degenerate`] when the chord tension is not positive.
+    pub fn from_statics(cs: &CableStatics, density: f64) -> Result<Self, CdprError> {
+        let l = cs.chord;
+        let ec = cs.chord_direction();
+        let ez = Vector3::z();
+        let horiz = ec[0].hypot(ec[1]);
+        let en = if horiz > 1e-12 {
+            let v = ez - ec * ec[2];
+            v / v.norm()
+        } else {
+            cs.plane.u
+        };
+        let ev = ec.cross(&en);
+        let fb = cs.plane.to_world(cs.fx, cs.fz);
+        let t = ec.dot(&(fb - ez * (0.5 * cs.weight * cs.l0)));
+        if !(t.is_finite() && t > 0.0) {
+            return Err(CdprError::Degenerate {
+                context: format!("chord tension {t} N is not positive: no cable DSM"),
+            });
+        }
+        let q = cs.weight * horiz;
+        let d = q * l * l / (8.0 * t);
+        let le = l * (1.0 + 8.0 * (d / l).powi(2));
+        let lambda2 = (q * l / t).powi(2) * cs.ea * l / (t * le);
+        Ok(DsmCable {
+            frame: Matrix3::from_columns(&[ec, en, ev]),
+            lever: cs.lever,
+            force: cs.force_on_platform(),
+            l,
+            tension: t,
+            q,
+            ea: cs.ea,
+            le,
+            lambda2,
+            mass: density,
+        })
+    }
+
+    /// Undamped frequency parameter ω̄ = ω l √(m/T).
+    pub fn omega_bar(&self, omega: f64) -> f64 {
+        omega * self.l * (self.mass / self.tension).sqrt()
+    }
+
+    /// First axial (longitudinal) natural frequency, `(π/l) √(EA/m)` [rad/s]; the DSM neglects
+    /// axial inertia, with an error growing like `(ω/ω_ax)²`.
+    pub fn axial_frequency(&self) -> f64 {
+        if self.mass > 0.0 {
+            PI / self.l * (self.ea / self.mass).sqrt()
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The DSM entries for a (possibly complex) frequency parameter `x` = ω̄, EA* and T*.
+    fn entries<T: ComplexField<RealField = f64> + Copy>(&self, x: T, ea: T, t: T) -> CableDsm<T> {
+        let (f3, g3, h3) = fgh3(x);
+        let lam2 = T::from_real(self.lambda2) * ea / T::from_real(self.ea);
+        let half = x * T::from_real(0.5);
+        let den = half.cos() + lam2 * f3;
+        let axial = ea / T::from_real(self.le);
+        let tl = t / T::from_real(self.l);
+        let xs2 = x_over_sin(half);
+        let ql_t = T::from_real(self.q * self.l / self.tension);
+        CableDsm {
+            ka: axial * half.cos() / den,
+            kapsi: -axial * ql_t * x * x * f3 / (T::from_real(2.0) * den),
+            kww: tl * xs2 * (x.cos() + lam2 * g3) / den,
+            kvv: tl * x_over_sin(x) * x.cos(),
+            k24: tl * xs2 * (lam2 * h3 - T::one()) / den,
+        }
+    }
+
+    /// Undamped clamped–free DSM entries at circular frequency `omega` [rad/s].
+    pub fn local(&self, omega: f64) -> CableDsm<f64> {
+        self.entries(self.omega_bar(omega), self.ea, self.tension)
+    }
+
+    /// Damped DSM entries at `omega` (complex).
+    pub fn local_damped(&self, omega: f64, damping: &Damping) -> CableDsm<Complex64> {
+        let eta = Complex64::new(1.0, damping.loss_factor);
+        let t = if damping.tension {
+            Complex64::new(self.tension, 0.0) * eta
+        } else {
+            Complex64::new(self.tension, 0.0)
+        };
+        let inertia = Complex64::new(self.mass * omega * omega, -damping.viscous * omega);
+        let x = (inertia / t).sqrt() * self.l;
+        self.entries(x, Complex64::new(self.ea, 0.0) * eta, t)
+    }
+
+    /// 3×3 world-frame DSM at B (A clamped) from the entries.
+    pub fn world<T: ComplexField<RealField = f64> + Copy>(&self, e: &CableDsm<T>) -> Matrix3<T> {
+        let kb = Matrix3::new(
+            e.ka,
+            e.kapsi,
+            T::zero(),
+            e.kapsi,
+            e.kww,
+            T::zero(),
+            T::zero(),
+            T::zero(),
+            e.kvv,
+        );
+        let r = self.frame.map(T::from_real);
+        r * kb * r.transpose()
+    }
+
+    /// Number of clamped–clamped natural frequencies of the cable below `omega` (§5.2):
+    /// in-plane antisymmetric, in-plane symmetric and out-of-plane.
+    pub fn j0(&self, omega: f64) -> u32 {
+        let wb = self.omega_bar(omega);
+        if wb.is_nan() || wb <= 0.0 {
+            return 0;
+        }
+        let anti = (wb / (2.0 * PI)).floor();
+        let out = (wb / PI).floor();
+        let beta = 0.5 * wb;
+        let sym = if beta <= 0.5 * PI {
+            0.0
+        } else {
+            let n0 = ((beta + 0.5 * PI) / PI).floor();
+            if self.lambda2 == 0.0 {
+                n0
+            } else {
+                let f = beta.tan() - beta + 4.0 * beta.powi(3) / self.lambda2;
+                (n0 - 1.0) + if f > 0.0 { 1.0 } else { 0.0 }
+            }
+        };
+        (anti + out + sym) as u32
+    }
+}
+
+/// The robot's dynamic-stiffness model at one statics solution: per-cable chord-frame data, the
+/// geometric stiffness and the platform mass matrix (about the reference point).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotDsm {
+    /// Rigid (6 DOF) or point (3 DOF) platform.
+    pub rigid: bool,
+    /// Per-cable DSM data.
+    pub cables: Vec<DsmCable>,
+    /// Geometric stiffness (rotation block) [N m/rad].
+    pub k_geo: Matrix3<f64>,
+    /// Platform mass matrix about p, `dof × dof`.
+    pub mass: DMatrix<f64>,
+}
+
+impl RobotDsm {
+    /// Build the model from a catenary statics solution of `robot`.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] if the statics is not a catenary solution of this robot;
+    /// [`CdprError::Degenerate`] for a cable without positive chord tension.
+    pub fn new(robot: &Robot, st: &Statics) -> Result<Self, CdprError> {
+        if st.cables.len() != robot.m() {
+            return Err(CdprError::invalid(
+                "statics",
+                st.cables.len() as f64,
+                "the statics result belongs to another robot",
+            ));
+        }
+        let cables = st
+            .cables
+            .iter()
+            .zip(robot.cables())
+            .enumerate()
+            .map(|(i, (cs, c))| {
+                DsmCable::from_statics(cs, c.density).map_err(|e| match e {
+                    CdprError::Degenerate { context } => CdprError::Degenerate {
+                        context: format!("cables[{i}]: {context}"),
+                    },
+                    other => other,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let (fg, c) = gravity_of(robot, st);
+        let mut k_geo = -skew(&fg) * skew(&c);
+        for dc in &cables {
+            k_geo -= skew(&dc.force) * skew(&dc.lever);
+        }
+        let pf = robot.platform();
+        let mass = platform_mass(robot, &st.pose, st.load.added_mass);
+        Ok(RobotDsm {
+            rigid: pf.rigid,
+            cables,
+            k_geo,
+            mass,
+        })
+    }
+
+    /// Platform degrees of freedom.
+    pub fn dof(&self) -> usize {
+        if self.rigid {
+            6
+        } else {
+            3
+        }
+    }
+
+    /// Assemble `Σ Gᵢᵀ Kᵢ Gᵢ + geometric term − ω² M_p` from world-frame cable blocks.
+    pub fn assemble<T: ComplexField<RealField = f64> + Copy>(
+        &self,
+        omega: f64,
+        blocks: &[Matrix3<T>],
+    ) -> DMatrix<T> {
+        let n = self.dof();
+        let mut k = DMatrix::<T>::zeros(n, n);
+        for (dc, kb) in self.cables.iter().zip(blocks) {
+            let mut b00 = k.fixed_view_mut::<3, 3>(0, 0);
+            b00 += kb;
+            if self.rigid {
+                let rx = skew(&dc.lever).map(T::from_real);
+                let mut b01 = k.fixed_view_mut::<3, 3>(0, 3);
+                b01 -= kb * rx;
+                let mut b10 = k.fixed_view_mut::<3, 3>(3, 0);
+                b10 += rx * kb;
+                let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
+                b11 -= rx * kb * rx;
+            }
+        }
+        if self.rigid {
+            let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
+            b11 += self.k_geo.map(T::from_real);
+        }
+        k - self.mass.map(T::from_real) * T::from_real(omega * omega)
+    }
+
+    /// Undamped robot DSM at `omega` [rad/s] (real symmetric at equilibrium).
+    pub fn matrix(&self, omega: f64) -> DMatrix<f64> {
+        let blocks: Vec<Matrix3<f64>> = self
+            .cables
+            .iter()
+            .map(|c| c.world(&c.local(omega)))
+            .collect();
+        self.assemble(omega, &blocks)
+    }
+
+    /// Damped (complex) robot DSM at `omega` [rad/s].
+    pub fn matrix_damped(&self, omega: f64, damping: &Damping) -> DMatrix<Complex64> {
+        let blocks: Vec<Matrix3<Complex64>> = self
+            .cables
+            .iter()
+            .map(|c| c.world(&c.local_damped(omega, damping)))
+            .collect();
+        self.assemble(omega, &blocks)
+    }
+
+    /// Σ J0ᵢ(ω): clamped-cable natural frequencies below `omega`.
+    pub fn j0(&self, omega: f64) -> u32 {
+        self.cables.iter().map(|c| c.j0(omega)).sum()
+    }
+
+    /// Wittrick–Williams parts at `omega`: `(Σ J0ᵢ, s{K_R})`; their sum is the number of
+    /// natural frequencies below `omega`.
+    pub fn count(&self, omega: f64) -> (u32, u32) {
+        (self.j0(omega), negative_count(&self.matrix(omega)))
+    }
+
+    /// Robot DSM built from lumped-mass FE chains instead of the analytic cable DSMs, and the
+    /// chains' clamped counts: `(K_R,FE(ω), Σ J0_FE)`.
+    pub fn fe_matrix(&self, chains: &[FeCable], omega: f64) -> (DMatrix<f64>, u32) {
+        let mut j0 = 0;
+        let blocks: Vec<Matrix3<f64>> = chains
+            .iter()
+            .map(|fe| {
+                let (k, c) = fe.condensed(omega);
+                j0 += c;
+                k
+            })
+            .collect();
+        (self.assemble(omega, &blocks), j0)
+    }
+
+    /// The FE chains of every cable (`elements` each) at the statics solution.
+    ///
+    /// # Errors
+    /// As [`FeCable::new`].
+    pub fn fe_chains(
+        robot: &Robot,
+        st: &Statics,
+        elements: usize,
+    ) -> Result<Vec<FeCable>, CdprError> {
+        st.cables
+            .iter()
+            .zip(robot.cables())
+            .map(|(cs, c)| FeCable::new(cs, c.density, elements))
+            .collect()
+    }
+}
+
+/// Platform mass matrix about the reference point `p` (§5.1), `dof × dof`:
+/// `[[m I, −m [c]×], [m [c]×, I_G − m [c]×[c]×]]` with `c = R c_p`, `I_G = R I_p Rᵀ`.
+pub fn platform_mass(robot: &Robot, pose: &crate::robot::Pose, added_mass: f64) -> DMatrix<f64> {
+    let pf = robot.platform();
+    let mp = pf.mass + added_mass;
+    if !pf.rigid {
+        return DMatrix::identity(3, 3) * mp;
+    }
+    let rot = pose.rotation.matrix();
+    let c = rot * pf.com;
+    let cx = skew(&c);
+    let ig = rot * pf.inertia * rot.transpose();
+    let mut m = DMatrix::zeros(6, 6);
+    m.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * mp));
+    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-cx * mp));
+    m.fixed_view_mut::<3, 3>(3, 0).copy_from(&(cx * mp));
+    m.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(ig - cx * cx * mp));
+    m
+}
+
+/// Number of negative eigenvalues of the symmetric part of `a` (Sylvester inertia by a
+/// Bunch–Parlett symmetric-pivoting LDLᵀ, with 1×1 and 2×2 pivots).
+pub fn negative_count(a: &DMatrix<f64>) -> u32 {
+    let n = a.nrows();
+    let mut m = (a + a.transpose()) * 0.5;
+    let mut idx: Vec<usize> = (0..n).collect();
+    let mut neg = 0;
+    let alpha = (1.0 + 17f64.sqrt()) / 8.0;
+    while !idx.is_empty() {
+        let (mut pd, mut dmax) = (idx[0], -1.0);
+        for &i in &idx {
+            if m[(i, i)].abs() > dmax {
+                dmax = m[(i, i)].abs();
+                pd = i;
+            }
+        }
+        let (mut po, mut omax) = ((idx[0], idx[0]), 0.0);
+        for (a_, &i) in idx.iter().enumerate() {
+            for &j in &idx[a_ + 1..] {
+                if m[(i, j)].abs() > omax {
+                    omax = m[(i, j)].abs();
+                    po = (i, j);
+                }
+            }
+        }
+        if dmax == 0.0 && omax == 0.0 {
+            break; // remaining block is zero: no negative eigenvalues left
+        }
+        if dmax >= alpha * omax {
+            let p = pd;
+            let d = m[(p, p)];
+            if d < 0.0 {
+                neg += 1;
+            }
+            idx.retain(|&k| k != p);
+            for &i in &idx {
+                let lij = m[(i, p)] / d;
+                for &j in &idx {
+                    m[(i, j)] -= lij * m[(p, j)];
+                }
+            }
+        } else {
+            let (p, q) = po;
+            // det < 0: one negative and one positive eigenvalue.
+            neg += 1;
+            let (app, apq, aqq) = (m[(p, p)], m[(p, q)], m[(q, q)]);
+            let det = app * aqq - apq * apq;
+            idx.retain(|&k| k != p && k != q);
+            for &i in &idx {
+                let (aip, aiq) = (m[(i, p)], m[(i, q)]);
+                // row i of A_{i,[p q]} inv(E)
+                let l1 = (aip * aqq - aiq * apq) / det;
+                let l2 = (aiq * app - aip * apq) / det;
+                for &j in &idx {
+                    m[(i, j)] -= l1 * m[(p, j)] + l2 * m[(q, j)];
+                }
+            }
+        }
+    }
+    neg
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cable(lambda2: f64) -> DsmCable {
+        // A level cable (θ = 0) with l = 10 m, T = 1000 N, m = 1 kg/m; EA set to give λ².
+        let (l, t, m) = (10.0, 1000.0, 1.0);
+        let q = m * 9.81;
+        let d = q * l * l / (8.0 * t);
+        let le = l * (1.0 + 8.0 * (d / l).powi(2));
+        let ea = if lambda2 > 0.0 {
+            lambda2 * t * le / ((q * l / t).powi(2) * l)
+        } else {
+            1e6
+        };
+        DsmCable {
+            frame: Matrix3::identity(),
+            lever: Vector3::zeros(),
+            force: Vector3::zeros(),
+            l,
+            tension: t,
+            q: if lambda2 == 0.0 { 0.0 } else { q },
+            ea,
+            le,
+            lambda2,
+            mass: m,
+        }
+    }
+
+    #[test]
+    fn irvine_caughey_symmetric_roots_are_zeros_of_delta() {
+        // physics notes §6 item 2: roots of tan(ω̄/2) = ω̄/2 − (4/λ²)(ω̄/2)³.
+        for (l2, roots) in [
+            (1.0, vec![3.267886, 9.429603]),
+            (4.0 * PI * PI, vec![2.0 * PI, 9.718273]),
+            (100.0, vec![8.159296, 10.931722]),
+        ] {
+            let c = cable(l2);
+            for r in roots {
+                let delta = |x: f64| {
+                    let (f3, _, _) = fgh3(x);
+                    (0.5 * x).cos() + l2 * f3
+                };
+                // A sign change within ±1e-6 of the printed root (printed to 6 decimals).
+                assert!(
+                    delta(r - 1e-6) * delta(r + 1e-6) < 0.0,
+                    "λ² = {l2}: no root of Δ_s at {r}"
+                );
+                let _ = c.j0(1.0);
+            }
+        }
+    }
+
+    #[test]
+    fn static_limit_and_taut_string() {
+        let c = cable(4.0);
+        let e = c.local(1e-9);
+        assert!((e.ka - c.ea / c.le / (1.0 + 4.0 / 12.0)).abs() < 1e-9 * e.ka);
+        assert!((e.kww - c.tension / c.l).abs() < 1e-9 * e.kww);
+        assert!((e.kvv - c.tension / c.l).abs() < 1e-9 * e.kvv);
+        assert!(e.kapsi.abs() < 1e-9 * e.ka);
+        // λ = 0: transverse (T/l) ω̄ cot ω̄ both ways.
+        let s = cable(0.0);
+        for w in [3.0, 17.0, 40.0] {
+            let e = s.local(w);
+            let x = s.omega_bar(w);
+            let cot = s.tension / s.l * x / x.tan();
+            assert!((e.kvv - cot).abs() <= 1e-9 * cot.abs().max(1.0));
+            // The in-plane normal stiffness of a taut string clamped at A: same.
+            assert!(
+                (e.kww - cot).abs() <= 1e-9 * cot.abs().max(1.0),
+                "{} vs {cot}",
+                e.kww
+            );
+        }
+    }
+
+    #[test]
+    fn series_and_direct_forms_agree_at_the_switch() {
+        for x in [0.5f64, 0.9, 1.0, 1.1] {
+            let (a, b) = (fgh3_series(x), fgh3_direct(x));
+            // The direct forms lose ~eps/x² to cancellation; the series truncates below 1e-20.
+            for (u, v) in [(a.0, b.0), (a.1, b.1), (a.2, b.2)] {
+                assert!((u - v).abs() <= 1e-14, "x = {x}: {u} vs {v}");
+            }
+            let z = Complex64::new(x, 0.3);
+            let (c, d) = (fgh3_series(z), fgh3_direct(z));
+            assert!((c.0 - d.0).norm() <= 1e-14 && (c.1 - d.1).norm() <= 1e-14);
+        }
+    }
+
+    #[test]
+    fn negative_count_matches_eigenvalues() {
+        let mut state = 7u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for n in 1..8 {
+            for _ in 0..200 {
+                let a = DMatrix::from_fn(n, n, |_, _| rnd());
+                let s = (&a + a.transpose()) * 0.5;
+                let expect = s
+                    .clone()
+                    .symmetric_eigenvalues()
+                    .iter()
+                    .filter(|&&v| v < 0.0)
+                    .count();
+                assert_eq!(negative_count(&s) as usize, expect);
+            }
+        }
+        // Zero diagonal (forces 2×2 pivots).
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 1.0, 0.0]);
+        assert_eq!(negative_count(&a), 1);
+    }
+}
