@@ -409,7 +409,8 @@ def natural_frequencies(
     if n_modes is None and fmax is None:
         n_modes = 10
     fe = method == "fe"
-    core = dsm_core(robot, statics, elements=(elements or DEFAULT_ELEMENTS) if fe else None)
+    n_el = DEFAULT_ELEMENTS if elements is None else elements
+    core = dsm_core(robot, statics, elements=n_el if fe else None)
 
     def count(w: FloatArray) -> NDArray[np.int64]:
         j0, s = core.counts(np.ascontiguousarray(w, dtype=np.float64), fe=fe)
@@ -504,16 +505,17 @@ def _shapes(
     while k < omega.size:
         g_size = int(mult[k])
         lam, vec = np.linalg.eigh(kr[k])
-        order = np.argsort(np.abs(lam))[:g_size]
-        for j, col in enumerate(order):
+        order = list(np.argsort(np.abs(lam))[:g_size])
+        for j in range(g_size):
             i = k + j
-            if j0_hi[i] > j0_lo[i]:
-                # At a cable's clamped frequency: the platform is at rest, a cable mode.
+            if j >= len(order) or j0_hi[i] > j0_lo[i]:
+                # More coincident modes than platform DOF, or a cable's clamped frequency: the
+                # platform is at rest, a cable mode.
                 shapes[i] = 0.0
                 share[i] = 1.0
                 labels.append("cable")
                 continue
-            phi = vec[:, col]
+            phi = vec[:, order[j]]
             phi = phi / np.sqrt(phi @ mass @ phi)
             d_b = np.einsum("mij,j->mi", g, phi)
             e_cable = -np.einsum("mi,mij,mj->", d_b, dkdw2[i], d_b)

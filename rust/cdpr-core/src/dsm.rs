@@ -531,28 +531,84 @@ mod tests {
         }
     }
 
-    #[test]
-    fn irvine_caughey_symmetric_roots_are_zeros_of_delta() {
-        // physics notes §6 item 2: roots of tan(ω̄/2) = ω̄/2 − (4/λ²)(ω̄/2)³.
-        for (l2, roots) in [
-            (1.0, vec![3.267886, 9.429603]),
-            (4.0 * PI * PI, vec![2.0 * PI, 9.718273]),
-            (100.0, vec![8.159296, 10.931722]),
-        ] {
-            let c = cable(l2);
-            for r in roots {
-                let delta = |x: f64| {
-                    let (f3, _, _) = fgh3(x);
-                    (0.5 * x).cos() + l2 * f3
-                };
-                // A sign change within ±1e-6 of the printed root (printed to 6 decimals).
-                assert!(
-                    delta(r - 1e-6) * delta(r + 1e-6) < 0.0,
-                    "λ² = {l2}: no root of Δ_s at {r}"
-                );
-                let _ = c.j0(1.0);
+    /// Δ_s/ω̄³ = cos(ω̄/2) + λ² f(ω̄)/ω̄³, entire in ω̄: its zeros are the symmetric modes.
+    fn delta(l2: f64, x: f64) -> f64 {
+        (0.5 * x).cos() + l2 * fgh3(x).0
+    }
+
+    /// Root of Δ_s in [a, b] by bisection to 1e-13.
+    fn root(l2: f64, mut a: f64, mut b: f64) -> f64 {
+        let fa = delta(l2, a);
+        assert!(fa * delta(l2, b) < 0.0, "no sign change in [{a}, {b}]");
+        while b - a > 1e-13 {
+            let c = 0.5 * (a + b);
+            if delta(l2, c) * fa > 0.0 {
+                a = c;
+            } else {
+                b = c;
             }
         }
+        0.5 * (a + b)
+    }
+
+    #[test]
+    fn irvine_caughey_symmetric_roots_are_zeros_of_delta() {
+        // physics notes §6 item 2, printed to 6 decimals: found to 1e-10 and compared to one
+        // unit of the last printed digit (15.450503 is 2 × 7.7252518369 = 15.4505036738
+        // truncated, not rounded).
+        for (l2, roots) in [
+            (1.0, [3.267886, 9.429603]),
+            (4.0 * PI * PI, [2.0 * PI, 9.718273]),
+            (100.0, [8.159296, 10.931722]),
+            (1e14, [8.986819, 15.450503]), // λ² → ∞: 2 × roots of tan x = x
+        ] {
+            for r in roots {
+                let found = root(l2, r - 1e-3, r + 1e-3);
+                assert!((found - r).abs() <= 1e-6, "λ² = {l2}: root {found} vs {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn j0_counts_every_clamped_mode_below_omega() {
+        // Count the symmetric roots of Δ_s, the antisymmetric (2nπ) and out-of-plane (nπ)
+        // poles by scanning, and compare with the closed-form count J0 at many ω.
+        for l2 in [0.0, 0.5, 4.0 * PI * PI, 60.0, 500.0, 1e5] {
+            let c = cable(l2);
+            let wmax = 60.0;
+            let mut sym = Vec::new();
+            if l2 > 0.0 {
+                let mut x = 1e-3;
+                let step = 1e-3;
+                while x < c.omega_bar(wmax) {
+                    if delta(l2, x) * delta(l2, x + step) < 0.0 {
+                        sym.push(root(l2, x, x + step));
+                    }
+                    x += step;
+                }
+            } else {
+                let mut n = 1.0;
+                while (2.0 * n - 1.0) * PI < c.omega_bar(wmax) {
+                    sym.push((2.0 * n - 1.0) * PI);
+                    n += 1.0;
+                }
+            }
+            for k in 1..600 {
+                let w = wmax * k as f64 / 600.0;
+                let xb = c.omega_bar(w);
+                let expect = sym.iter().filter(|&&r| r < xb).count()
+                    + (xb / (2.0 * PI)).floor() as usize
+                    + (xb / PI).floor() as usize;
+                assert_eq!(c.j0(w) as usize, expect, "λ² = {l2}, ω̄ = {xb}");
+            }
+        }
+    }
+
+    #[test]
+    fn free_free_coupling_is_the_string_at_zero_frequency() {
+        let c = cable(10.0);
+        let e = c.local(1e-9);
+        assert!((e.k24 + c.tension / c.l).abs() <= 1e-9 * c.tension / c.l);
     }
 
     #[test]

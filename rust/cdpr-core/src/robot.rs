@@ -219,6 +219,107 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0)
 }
 
+/// The example robots of the physics notes (§7), for tests and benches.
+pub mod examples {
+    use super::{Platform, Robot, RobotCable};
+    use nalgebra::{Matrix3, Vector3};
+
+    fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
+        Vector3::new(x, y, z)
+    }
+
+    /// R8 (physics notes §7) with cable density `rho` [kg/m] (0.1 in the notes).
+    pub fn r8(rho: f64) -> Robot {
+        let a = [
+            v(-2.0, -1.8, 3.0),
+            v(-1.8, -2.0, 3.0),
+            v(1.8, -2.0, 3.0),
+            v(2.0, -1.8, 3.0),
+            v(2.0, 1.8, 3.0),
+            v(1.8, 2.0, 3.0),
+            v(-1.8, 2.0, 3.0),
+            v(-2.0, 1.8, 3.0),
+        ];
+        let h = 0.15;
+        let b = [
+            v(-h, -h, h),
+            v(-h, -h, -h),
+            v(h, -h, -h),
+            v(h, -h, h),
+            v(h, h, h),
+            v(h, h, -h),
+            v(-h, h, -h),
+            v(-h, h, h),
+        ];
+        let cables = a
+            .iter()
+            .zip(b.iter())
+            .map(|(a, b)| RobotCable {
+                exit_point: *a,
+                attachment: *b,
+                density: rho,
+                weight: 0.0,
+                ea: 1e5,
+                tension_min: 1.0,
+                tension_max: 1e4,
+            })
+            .collect();
+        let platform = Platform {
+            rigid: true,
+            mass: 10.0,
+            com: Vector3::zeros(),
+            inertia: Matrix3::identity() * 0.15,
+        };
+        Robot::new(cables, platform, 9.81).unwrap()
+    }
+
+    /// CoGiRo (physics notes §7): steel Ø 4 mm, E = 100 GPa on A = 8.2051e-6 m².
+    pub fn cogiro() -> Robot {
+        let a = [
+            v(-7.1775, -5.4361, 5.3911),
+            v(-7.4594, -5.1504, 5.3999),
+            v(-7.3911, 5.1940, 5.3976),
+            v(-7.1026, 5.4753, 5.4094),
+            v(7.2398, 5.3759, 5.4093),
+            v(7.5208, 5.0851, 5.4200),
+            v(7.4461, -5.2539, 5.3874),
+            v(7.1608, -5.5342, 5.3973),
+        ];
+        let b = [
+            v(0.5032, -0.4928, 0.0),
+            v(-0.5097, 0.3508, 0.9976),
+            v(-0.5032, -0.2700, 0.0),
+            v(0.4960, 0.3561, 0.9996),
+            v(-0.5032, 0.4928, 0.0),
+            v(0.4998, -0.3404, 0.9991),
+            v(0.5021, 0.2750, -0.0007),
+            v(-0.5045, -0.3463, 0.9976),
+        ];
+        let cables = a
+            .iter()
+            .zip(b.iter())
+            .map(|(a, b)| RobotCable {
+                exit_point: *a,
+                attachment: *b,
+                density: 0.064,
+                weight: 0.0,
+                ea: 100e9 * 8.2051e-6,
+                tension_min: 100.0,
+                tension_max: 5000.0,
+            })
+            .collect();
+        let platform = Platform {
+            rigid: true,
+            mass: 91.058,
+            com: v(-0.034, -0.013, 0.264),
+            inertia: Matrix3::new(
+                36.598, -0.453, 3.012, -0.453, 35.982, -1.539, 3.012, -1.539, 25.439,
+            ),
+        };
+        Robot::new(cables, platform, 9.81).unwrap()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,258 @@
+"""Dynamic stiffness and natural frequencies (physics notes §4–5, §6 items 2–4)."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import cdpr_fast.catenary as cat
+import numpy as np
+import pytest
+import scipy.linalg
+from cdpr_fast import dynamics as D
+from cdpr_fast import statics as S
+from cdpr_fast.errors import InvalidInputError, ModelValidityWarning
+from cdpr_fast.robot import Cable, Platform, Robot
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+ROBOTS = {n: Robot.from_toml(EXAMPLES / f"{n}.toml") for n in ("r8", "cogiro", "fc8", "camera4")}
+
+
+def statics(name: str) -> S.StaticsResult:
+    robot = ROBOTS[name]
+    return S.inverse_statics(robot, robot.home_pose)
+
+
+# --- the cable DSM ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", list(ROBOTS))
+def test_robot_dsm_is_symmetric_and_zero_frequency_is_the_static_stiffness(name):
+    robot, st = ROBOTS[name], statics(name)
+    k = D.dynamic_stiffness(robot, st, [0.0, 3.0, 17.0])
+    assert np.abs(k.imag).max() == 0.0
+    for kk in k.real:
+        assert np.abs(kk - kk.T).max() <= 1e-9 * np.abs(kk).max()
+    # ω → 0: the static catenary stiffness, to the shallow-sag approximation of the DSM
+    # (Irvine's parabolic profile, L_e): 1 % here (λ² up to 1e4 on fc8).
+    ks = S.stiffness_matrix(robot, st)
+    assert np.abs(k[0].real - ks).max() <= 1e-2 * np.abs(ks).max()
+
+
+def test_cable_blocks_tend_to_the_catenary_stiffness_at_zero_frequency():
+    robot, st = ROBOTS["cogiro"], statics("cogiro")
+    core = D.dsm_core(robot, st)
+    blocks = core.cable_blocks(np.array([0.0])).reshape(robot.m, 3, 3)
+    b_world = st.pose.transform(robot.attachments)
+    k, _ = cat.stiffness(
+        robot.exit_points,
+        b_world,
+        st.unstrained_lengths,
+        robot.weight_per_length,
+        robot.axial_stiffness,
+    )
+    for i in range(robot.m):
+        assert np.abs(blocks[i] - k[i]).max() <= 2e-3 * np.abs(k[i]).max()
+
+
+def test_massless_cables_give_the_spring_geometric_frequencies():
+    robot = ROBOTS["r8"].with_cable_properties(linear_density=1e-9)
+    st = S.inverse_statics(robot, robot.home_pose)
+    dsm = D.natural_frequencies(robot, st, n_modes=6)
+    sg = D.natural_frequencies(robot, st, method="spring-geometric")
+    # The DSM's axial stiffness is EA/L_e (L_e ≈ the strained chord), the spring's EA/L0: they
+    # differ by the cable strain (τ/EA ≤ 3e-4 here), the frequencies by half of it.
+    strain = float((st.tensions / robot.axial_stiffness).max())
+    np.testing.assert_allclose(dsm.frequencies, sg.frequencies, rtol=strain)
+    assert all(label == "platform" for label in dsm.labels)
+
+
+def test_wittrick_williams_count_is_monotone_and_matches_the_modes():
+    robot, st = ROBOTS["cogiro"], statics("cogiro")
+    core = D.dsm_core(robot, st)
+    w = np.linspace(0, 2 * np.pi * 12, 4001)
+    j0, s = core.counts(w)
+    j = j0 + s
+    assert j[0] == 0 and (np.diff(j) >= 0).all()
+    modes = D.natural_frequencies(robot, st, fmax=12.0)
+    assert modes.frequencies.size == j[-1]
+    # Between consecutive modes the count equals the number of modes below.
+    for k, f in enumerate(modes.frequencies):
+        assert modes.frequencies.size >= k
+        below = int((modes.frequencies < f * (1 - 1e-8)).sum())
+        jj0, ss = core.counts(np.array([2 * np.pi * f * (1 - 1e-8)]))
+        assert int(jj0[0] + ss[0]) == below
+
+
+@pytest.mark.parametrize("name", ["r8", "cogiro"])
+def test_first_ten_modes_agree_with_the_fe_model_of_the_whole_robot(name):
+    robot, st = ROBOTS[name], statics(name)
+    dsm = D.natural_frequencies(robot, st, n_modes=10)
+    fe = D.natural_frequencies(robot, st, method="fe", n_modes=10, elements=60)
+    np.testing.assert_allclose(fe.frequencies, dsm.frequencies, rtol=5e-3)
+    # and the same number of modes in a band crossing many cable poles: none lost or doubled
+    top = float(dsm.frequencies[-1]) * 1.5
+    n_dsm = D.natural_frequencies(robot, st, fmax=top).frequencies.size
+    n_fe = D.natural_frequencies(robot, st, method="fe", fmax=top, elements=60).frequencies.size
+    assert n_fe == n_dsm
+
+
+def test_fe_chain_converges_to_the_dsm_as_elements_grow():
+    robot, st = ROBOTS["cogiro"], statics("cogiro")
+    omega = np.array([2 * np.pi * 3.0])
+    exact = D.dsm_core(robot, st).cable_blocks(omega).reshape(robot.m, 3, 3)
+    errors = []
+    for n in (5, 10, 20, 40, 80):
+        fe = D.dsm_core(robot, st, elements=n).cable_blocks(omega, fe=True).reshape(robot.m, 3, 3)
+        errors.append(np.abs(fe - exact).max() / np.abs(exact).max())
+    assert all(b < a for a, b in itertools.pairwise(errors))
+    # What remains is the DSM's neglect of axial inertia, ~(ω/ω_ax)², and its shallow-sag
+    # approximation; both well below 1 % at 3 Hz on CoGiRo (first axial mode ~170 Hz).
+    assert errors[-1] <= 5e-3
+
+
+def test_fe_model_against_a_dense_eigensolution_of_one_clamped_chain():
+    """The FE search (counts) against scipy's eigh of the same chain, assembled here."""
+    robot, st = ROBOTS["camera4"], statics("camera4")
+    n_el = 12
+    core = D.dsm_core(robot, st, elements=n_el)
+    # Cable-only clamped modes: counts of the chain alone are the jumps of J0 (FE) when the
+    # platform is heavy. Compare the count at many ω with eigh of an independently built chain.
+    i = 0
+    b = st.pose.transform(robot.attachments)[i]
+    pts = cat.profile_between(
+        robot.exit_points[i],
+        b,
+        st.unstrained_lengths[i],
+        robot.weight_per_length[i],
+        robot.axial_stiffness[i],
+        n=n_el + 1,
+    )
+    l0e = st.unstrained_lengths[i] / n_el
+    ea, rho, w = robot.axial_stiffness[i], robot.linear_density[i], robot.weight_per_length[i]
+    fx, fz = st.fx[i], st.fz[i]
+    fa = fz - w * st.unstrained_lengths[i]
+    dofs = 3 * (n_el - 1)
+    k = np.zeros((dofs, dofs))
+    for e in range(n_el):
+        d = pts[e + 1] - pts[e]
+        le = np.linalg.norm(d)
+        nvec = d / le
+        te = np.hypot(fx, fa + w * l0e * (e + 0.5))
+        ke = ea / l0e * np.outer(nvec, nvec) + te / le * (np.eye(3) - np.outer(nvec, nvec))
+        for a_node, b_node in ((e, e), (e + 1, e + 1), (e, e + 1), (e + 1, e)):
+            sign = 1.0 if a_node == b_node else -1.0
+            ia, ib = a_node - 1, b_node - 1  # node 0 (A) and node n (B) clamped
+            if 0 <= ia < n_el - 1 and 0 <= ib < n_el - 1:
+                k[3 * ia : 3 * ia + 3, 3 * ib : 3 * ib + 3] += sign * ke
+    mass = np.eye(dofs) * rho * l0e
+    lam = scipy.linalg.eigh(k, mass, eigvals_only=True)
+    omegas = np.sqrt(lam[:10])
+    probe = np.sort(np.concatenate([omegas * (1 - 1e-6), omegas * (1 + 1e-6)]))
+    # J0 of cable i alone: the FE counts minus those of the other cables are not exposed, so
+    # use a robot whose other cables are identical by symmetry: J0_total = 4 × J0_i.
+    j0, _ = core.counts(probe, fe=True)
+    expect = np.searchsorted(omegas, probe)  # eigenvalues below each probe
+    np.testing.assert_array_equal(j0, 4 * expect)
+
+
+def test_repeated_frequencies_of_a_symmetric_robot_come_with_their_multiplicity():
+    # A point mass under four identical cables from the corners of a square.
+    cables = tuple(
+        Cable(
+            name=f"c{i}",
+            exit_point=[10 * np.cos(a), 10 * np.sin(a), 15.0],
+            axial_stiffness=2e5,
+            linear_density=0.05,
+        )
+        for i, a in enumerate(np.pi / 4 + np.arange(4) * np.pi / 2)
+    )
+    square = Robot(
+        name="square",
+        platform=Platform(kind="point", mass=8.0),
+        cables=cables,
+        home_pose=[0.0, 0.0, 8.0],
+    )
+    st = S.inverse_statics(square, square.home_pose)
+    sg = D.natural_frequencies(square, st, method="spring-geometric")
+    # bounce, then the lateral pair
+    np.testing.assert_array_equal(sg.multiplicity, [1, 2, 2])
+    modes = D.natural_frequencies(square, st, n_modes=12)
+    assert (modes.multiplicity >= 2).any()
+    assert len(modes.labels) == modes.frequencies.size == 12
+    for k in np.flatnonzero(modes.multiplicity == 2):
+        # a group's frequencies coincide to the search tolerance
+        grp = modes.frequencies[modes.multiplicity == 2]
+        assert np.min(np.abs(grp - modes.frequencies[k])) <= 1e-9 * modes.frequencies[k]
+    # the count jumps by the multiplicity across each repeated frequency
+    core = D.dsm_core(square, st)
+    f2 = float(modes.frequencies[np.flatnonzero(modes.multiplicity == 2)[0]])
+    j0a, sa = core.counts(np.array([2 * np.pi * f2 * (1 - 1e-7)]))
+    j0b, sb = core.counts(np.array([2 * np.pi * f2 * (1 + 1e-7)]))
+    assert int(j0b[0] + sb[0]) - int(j0a[0] + sa[0]) >= 2
+
+
+def test_frf_peaks_sit_on_the_natural_frequencies():
+    robot, st = ROBOTS["cogiro"], statics("cogiro")
+    modes = D.natural_frequencies(robot, st, fmax=8.0)
+    platform = modes.frequencies[np.asarray(modes.labels) == "platform"]
+    assert platform.size >= 1
+    f = np.linspace(0.5, 8.0, 20001)
+    frf = D.frequency_response(robot, st, f, damping=1e-3)
+    mag = np.abs(frf.receptance[:, 2, 2]) + np.abs(frf.receptance[:, 0, 0])
+    peaks = f[1:-1][(mag[1:-1] > mag[:-2]) & (mag[1:-1] > mag[2:])]
+    for fn in platform:
+        assert np.min(np.abs(peaks - fn)) <= 2e-3 * fn
+    np.testing.assert_allclose(
+        frf.accelerance, -((2 * np.pi * f) ** 2)[:, None, None] * frf.receptance
+    )
+
+
+def test_spring_models_have_only_platform_modes():
+    robot, st = ROBOTS["r8"], statics("r8")
+    for method in ("spring", "spring-geometric", "sag-static"):
+        m = D.natural_frequencies(robot, st, method=method)
+        assert m.frequencies.size == robot.dof and (np.diff(m.frequencies) >= 0).all()
+    # the sag-static model is softer than the spring model, the DSM adds cable modes below
+    spring = D.natural_frequencies(robot, st, method="spring").frequencies
+    sag = D.natural_frequencies(robot, st, method="sag-static").frequencies
+    assert sag[-1] < spring[-1]
+    dsm = D.natural_frequencies(robot, st, fmax=float(sag[0]))
+    assert dsm.frequencies.size > 1 and "cable" in dsm.labels
+
+
+def test_axial_inertia_warning():
+    robot, st = ROBOTS["cogiro"], statics("cogiro")
+    with pytest.warns(ModelValidityWarning, match="axial"):
+        D.frequency_response(robot, st, [1.0, 60.0])
+
+
+# --- bad input -------------------------------------------------------------------------------
+
+
+def test_bad_input():
+    robot, st = ROBOTS["r8"], statics("r8")
+    with pytest.raises(InvalidInputError, match="omega"):
+        D.dynamic_stiffness(robot, st, [-1.0])
+    with pytest.raises(InvalidInputError, match="omega"):
+        D.dynamic_stiffness(robot, st, [np.nan])
+    with pytest.raises(InvalidInputError, match="empty"):
+        D.frequency_response(robot, st, [])
+    with pytest.raises(InvalidInputError, match="another robot"):
+        D.natural_frequencies(ROBOTS["cogiro"], st)
+    with pytest.raises(InvalidInputError, match="method"):
+        D.natural_frequencies(robot, st, method="modal")
+    with pytest.raises(InvalidInputError, match="fmax"):
+        D.natural_frequencies(robot, st, fmax=-3.0)
+    with pytest.raises(InvalidInputError, match="n_modes"):
+        D.natural_frequencies(robot, st, n_modes=0)
+    with pytest.raises(InvalidInputError, match="damping"):
+        D.frequency_response(robot, st, [1.0], damping=-0.1)
+    spring = S.inverse_statics(robot, robot.home_pose, model="spring")
+    with pytest.raises(InvalidInputError, match="catenary statics"):
+        D.dynamic_stiffness(robot, spring, [1.0])
+    assert D.natural_frequencies(robot, spring, method="spring").frequencies.size == 6
+    with pytest.raises(InvalidInputError, match="elements"):
+        D.natural_frequencies(robot, st, method="fe", elements=0)
+    empty = D.natural_frequencies(robot, st, fmax=1e-3)
+    assert empty.frequencies.size == 0
