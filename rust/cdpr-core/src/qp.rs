@@ -51,6 +51,20 @@ fn split(n: &DMatrix<f64>, v: &DVector<f64>) -> Option<(DVector<f64>, DVector<f6
     Some((z, r))
 }
 
+/// True when the rows of `a` are independent with margin: the Cholesky factor of `A Aᵀ` has
+/// no pivot below 1e-6 of the largest (condition number of `A` below ~1e6), so the SVD
+/// reduction can be skipped.
+fn well_conditioned_rows(a: &DMatrix<f64>) -> bool {
+    match (a * a.transpose()).cholesky() {
+        Some(ch) => {
+            let d = ch.l_dirty().diagonal();
+            let (lo, hi) = (d.min(), d.max());
+            lo > 1e-6 * hi
+        }
+        None => false,
+    }
+}
+
 /// Minimum-norm point of `{y : a y = b, c y ≥ d}` (rows of `c` are the normals `n_j`).
 ///
 /// # Errors
@@ -66,7 +80,9 @@ pub fn min_norm(
     // Reduce the equalities to an independent set (a robot may have fewer cables than wrench
     // rows, or dependent rows): A' = U_rᵀ A, b' = U_rᵀ b over the numerically non-zero singular
     // values; the discarded part of b must vanish, else the wrench is out of range.
-    let (a, b) = if a.nrows() > 0 {
+    let (a, b) = if a.nrows() > 0 && well_conditioned_rows(a) {
+        (a.clone(), b.clone())
+    } else if a.nrows() > 0 {
         let svd = a.clone().svd(true, false);
         let u = svd.u.as_ref().ok_or(QpError::Equalities)?;
         let smax = svd.singular_values.max();

@@ -464,11 +464,12 @@ fn tension_qp(
     for (&j, &u) in sol.active.iter().zip(&sol.multipliers) {
         r -= c.row(j).transpose() * u;
     }
-    let lambda = az
-        .transpose()
-        .svd(true, true)
-        .solve(&r, 1e-12)
-        .unwrap_or_else(|_| DVector::zeros(a.nrows()));
+    // Least squares A_zᵀ λ = r by the normal equations (A_z has full row rank whenever the
+    // QP had a solution with independent wrench rows; otherwise no curvature correction).
+    let lambda = (&az * az.transpose())
+        .cholesky()
+        .map(|ch| ch.solve(&(&az * &r)))
+        .unwrap_or_else(|| DVector::zeros(a.nrows()));
     let y = DVector::from_fn(m, |i, _| sc[i] * sol.y[i] + off[i]);
     let active: Vec<usize> = sol.active.iter().map(|&j| keep[j]).collect();
     let (lo, hi) = active_bounds(&active, m);
@@ -663,7 +664,14 @@ pub fn inverse(
         // by differences of the tangents), kept positive; without it the iteration can cycle
         // near strongly curved (slack-ish) cables.
         let mut hess = vec![1.0; m];
-        if let Some(lam) = &lambda {
+        // Only once the plain iteration has not converged in two steps: it costs a second
+        // curve solve per cable, and mildly curved robots converge in 2–4 steps without it.
+        let curvature = if iterations >= 3 {
+            lambda.as_ref()
+        } else {
+            None
+        };
+        if let Some(lam) = curvature {
             for i in 0..m {
                 let s = &pts[i].state;
                 let t = &pts[i].tangent;
