@@ -20,6 +20,7 @@ __all__ = [
     "inverse_statics",
     "platform_mass_matrix",
     "stiffness_matrix",
+    "workspace_sweep",
 ]
 
 __version__: str
@@ -181,3 +182,15 @@ class DsmCore:
     def cable_counts(self, omegas: _F) -> NDArray[np.int64]: ...
 
 def platform_mass_matrix(robot: RobotCore, pose: _F, added_mass: float) -> _F: ...
+def workspace_sweep(
+    robot: RobotCore,
+    poses: _F,
+    wrench: _F,
+    added_mass: float,
+    *,
+    stiffness: bool = True,
+    pose_error: bool = True,
+    frequency: bool = True,
+    parallel: bool = True,
+    threads: int | None = None,
+) -> dict[str, Any]: ...

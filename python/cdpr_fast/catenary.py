@@ -104,11 +104,14 @@ def _broadcast(
     except ValueError as exc:
         names = ", ".join([*arrays, *vecs])
         raise InvalidInputError(f"{names}: shapes do not broadcast ({exc})") from None
+    # C-contiguous and aligned (arrays from zero-copy deserialisation may be misaligned).
+    req = ["C", "A"]
     out = {
-        k: np.ascontiguousarray(np.broadcast_to(a, shape).reshape(-1)) for k, a in arrays.items()
+        k: np.require(np.broadcast_to(a, shape).reshape(-1), np.float64, req)
+        for k, a in arrays.items()
     }
     for k, v in vecs.items():
-        out[k] = np.ascontiguousarray(np.broadcast_to(v, (*shape, 3)).reshape(-1))
+        out[k] = np.require(np.broadcast_to(v, (*shape, 3)).reshape(-1), np.float64, req)
     return shape, out
 
 

@@ -71,12 +71,12 @@ def core_robot(robot: Robot) -> Any:
         p = robot.platform
         rigid = p.kind == "rigid"
         cached = _core.RobotCore(
-            np.ascontiguousarray(robot.exit_points, dtype=np.float64),
-            np.ascontiguousarray(robot.attachments, dtype=np.float64),
-            np.ascontiguousarray(robot.linear_density, dtype=np.float64),
-            np.ascontiguousarray(robot.axial_stiffness, dtype=np.float64),
-            np.ascontiguousarray(robot.tension_min, dtype=np.float64),
-            np.ascontiguousarray(robot.tension_max, dtype=np.float64),
+            np.require(robot.exit_points, np.float64, ["C", "A"]),
+            np.require(robot.attachments, np.float64, ["C", "A"]),
+            np.require(robot.linear_density, np.float64, ["C", "A"]),
+            np.require(robot.axial_stiffness, np.float64, ["C", "A"]),
+            np.require(robot.tension_min, np.float64, ["C", "A"]),
+            np.require(robot.tension_max, np.float64, ["C", "A"]),
             rigid=rigid,
             mass=float(p.mass),
             center_of_mass=[float(v) for v in p.center_of_mass],

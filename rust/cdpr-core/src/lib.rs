@@ -15,5 +15,6 @@ pub mod qp;
 pub mod robot;
 pub mod statics;
 pub mod stiffness;
+pub mod workspace;
 
 pub use error::{CdprError, Status};

@@ -18,6 +18,7 @@ use pyo3::types::PyDict;
 
 mod dynamics;
 mod statics;
+mod workspace;
 
 /// Map a core error to the matching `cdpr_fast.errors` exception, once for the whole binding.
 pub(crate) fn to_pyerr(py: Python<'_>, err: CdprError) -> PyErr {
@@ -283,6 +284,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<statics::PyRobot>()?;
     m.add_class::<dynamics::PyDsm>()?;
     m.add_function(wrap_pyfunction!(dynamics::platform_mass_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(workspace::workspace_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(statics::inverse_statics, m)?)?;
     m.add_function(wrap_pyfunction!(statics::forward_statics, m)?)?;
     m.add_function(wrap_pyfunction!(statics::stiffness_matrix, m)?)?;

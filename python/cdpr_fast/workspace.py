@@ -1,0 +1,396 @@
+"""Workspace sweeps: statics, stiffness, pose error and first natural frequency over many poses.
+
+:func:`sweep` evaluates, at every pose, in one rayon-parallel Rust batch (per-pose status, NaN
+for failed poses, never an exception halfway): wrench feasibility (the inverse statics of both
+models), tensions, unstrained lengths and their difference to the straight-cable model, the
+largest Irvine parameter λ², the smallest eigenvalues of the translational and rotational
+blocks of the Cartesian stiffness (catenary and spring), the pose error under a working load
+(lengths held at each model's inverse solution), the first natural frequency (DSM by
+Wittrick–Williams, spring and sag-static by eigenvalues) and the number of clamped-cable modes
+below the first platform (sag-static) frequency. It runs locally, or on a Dask cluster with
+``client=`` (chunks of poses per task, the robot sent once; identical results).
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _core
+from .catenary import as_float_array, report_failures
+from .errors import STATUS_OK, InvalidInputError
+from .pose import Pose
+from .robot import Robot
+from .statics import _poses_array, _wrench_array, core_robot
+
+__all__ = ["PoseGrid", "SweepResult", "grid", "sweep"]
+
+FloatArray = NDArray[np.float64]
+QUANTITIES = ("statics", "stiffness", "pose_error", "frequency")
+PER_CABLE = ("tensions", "tensions_spring", "unstrained_lengths", "length_difference")
+
+
+def _invalid(field_name: str, message: str) -> InvalidInputError:
+    err = InvalidInputError(f"{field_name}: {message}")
+    err.field = field_name
+    return err
+
+
+class PoseGrid(np.ndarray):
+    """Poses ``(N, 6)`` of a regular grid, remembering its axes.
+
+    Attributes
+    ----------
+    grid_shape : tuple of int
+        ``(nx, ny, nz)``; the poses are in C order over it.
+    axes : dict of str to numpy.ndarray
+        The coordinates along ``x``, ``y``, ``z`` [m].
+    """
+
+    grid_shape: tuple[int, ...]
+    axes: dict[str, FloatArray]
+
+    def __array_finalize__(self, obj: Any) -> None:
+        self.grid_shape = getattr(obj, "grid_shape", ())
+        self.axes = getattr(obj, "axes", {})
+
+
+def _axis(name: str, spec: float | tuple[float, float, int]) -> FloatArray:
+    if np.ndim(spec) == 0:
+        v = float(as_float_array(name, spec))
+        if not np.isfinite(v):
+            raise _invalid(name, f"must be finite, got {spec!r}")
+        return np.array([v])
+    try:
+        lo, hi, n = spec  # type: ignore[misc]
+    except (TypeError, ValueError):
+        raise _invalid(name, f"expected a value or (lo, hi, n), got {spec!r}") from None
+    if not (isinstance(n, (int, np.integer)) and n >= 1):
+        raise _invalid(name, f"the number of points must be a positive integer, got {n!r}")
+    lo_f, hi_f = float(lo), float(hi)
+    if not (np.isfinite(lo_f) and np.isfinite(hi_f)):
+        raise _invalid(name, f"bounds must be finite, got {spec!r}")
+    return np.linspace(lo_f, hi_f, int(n))
+
+
+def grid(
+    robot: Robot,
+    *,
+    x: float | tuple[float, float, int],
+    y: float | tuple[float, float, int],
+    z: float | tuple[float, float, int],
+    rotation: ArrayLike = (0.0, 0.0, 0.0),
+) -> PoseGrid:
+    """A box (or slice, with a fixed coordinate) of poses with one orientation.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (a point platform needs zero rotation).
+    x, y, z : float or (lo, hi, n)
+        A fixed coordinate [m] or ``n`` evenly spaced values from ``lo`` to ``hi``.
+    rotation : array_like, shape (3,), optional
+        Rotation vector of every pose [rad].
+
+    Returns
+    -------
+    PoseGrid
+        ``(nx·ny·nz, 6)`` poses in C order over ``(x, y, z)``.
+    """
+    axes = {k: _axis(k, v) for k, v in (("x", x), ("y", y), ("z", z))}
+    rot = as_float_array("rotation", rotation).reshape(-1)
+    if rot.size != 3 or not np.isfinite(rot).all():
+        raise _invalid("rotation", f"expected 3 finite numbers, got {rot.tolist()}")
+    if robot.platform.kind == "point" and np.any(rot != 0):
+        raise _invalid("rotation", "a point platform has no orientation")
+    gx, gy, gz = np.meshgrid(axes["x"], axes["y"], axes["z"], indexing="ij")
+    n = gx.size
+    poses = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel(), np.tile(rot, (n, 1))])
+    out = poses.view(PoseGrid)
+    out.grid_shape = gx.shape
+    out.axes = axes
+    return out
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Per-pose results of :func:`sweep`.
+
+    Attributes
+    ----------
+    poses : numpy.ndarray, shape (N, 6)
+    status : numpy.ndarray of int, shape (N,)
+        0 where every requested quantity was computed (see
+        :data:`cdpr_fast.errors.STATUS_MESSAGES`); NaN everywhere else.
+    messages : list of str
+        Per-pose error message ("" on success).
+    data : dict of str to numpy.ndarray
+        ``(N,)`` quantities and ``(N, m)`` per-cable ones: ``tensions``, ``tensions_spring``
+        [N], ``unstrained_lengths``, ``length_difference`` (catenary − spring) [m],
+        ``max_lambda2``, ``min_translational_stiffness[_spring]`` [N/m],
+        ``min_rotational_stiffness[_spring]`` [N m/rad], ``pose_error_catenary`` /
+        ``pose_error_spring`` [m], ``rotation_error_*`` [rad], ``first_frequency_dsm`` /
+        ``_spring`` / ``_sag_static`` [Hz], ``cable_modes_below_first_platform_mode``.
+    grid_shape : tuple of int
+        The grid's ``(nx, ny, nz)`` when the poses came from :func:`grid`, else ``()``.
+    axes : dict
+        The grid axes [m].
+    cable_names : tuple of str
+    load : dict
+        ``{"wrench": (6,), "added_mass": float}`` of the pose-error load.
+    """
+
+    poses: FloatArray
+    status: NDArray[np.int32]
+    messages: list[str]
+    data: dict[str, FloatArray]
+    grid_shape: tuple[int, ...] = ()
+    axes: dict[str, FloatArray] = field(default_factory=dict)
+    cable_names: tuple[str, ...] = ()
+    load: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def success(self) -> NDArray[np.bool_]:
+        """True where the pose was solved."""
+        return np.asarray(self.status == STATUS_OK)
+
+    def on_grid(self, name: str) -> FloatArray:
+        """Quantity ``name`` reshaped to the grid, ``grid_shape (+ (m,))``."""
+        if not self.grid_shape:
+            raise _invalid("grid_shape", "this sweep was not built from a grid")
+        v = self.data[name]
+        return v.reshape(*self.grid_shape, *v.shape[1:])
+
+    def to_xarray(self) -> Any:
+        """The result as an ``xarray.Dataset`` (needs the optional ``xarray`` extra)."""
+        import xarray as xr
+
+        if self.grid_shape:
+            coords: dict[str, Any] = dict(self.axes)
+            dims: tuple[str, ...] = ("x", "y", "z")
+            shape = self.grid_shape
+        else:
+            coords = {"pose": np.arange(self.poses.shape[0])}
+            dims = ("pose",)
+            shape = (self.poses.shape[0],)
+        coords["cable"] = list(self.cable_names)
+        coords["component"] = ["x", "y", "z", "rx", "ry", "rz"]
+        variables: dict[str, Any] = {}
+        for k, v in self.data.items():
+            if v.ndim == 2:
+                variables[k] = ((*dims, "cable"), v.reshape(*shape, v.shape[1]))
+            else:
+                variables[k] = (dims, v.reshape(shape))
+        variables["status"] = (dims, self.status.reshape(shape))
+        variables["poses"] = ((*dims, "component"), self.poses.reshape(*shape, 6))
+        ds = xr.Dataset(variables, coords=coords)
+        ds.attrs["load_wrench"] = np.asarray(self.load.get("wrench", np.zeros(6)))
+        ds.attrs["load_added_mass"] = float(self.load.get("added_mass", 0.0))
+        return ds
+
+    def save(self, path: str | Path) -> Path:
+        """Save as ``.npz`` (numpy) or ``.nc`` (netCDF, needs xarray); returns the path."""
+        p = Path(path)
+        if p.suffix == ".nc":
+            self.to_xarray().to_netcdf(p, engine="scipy")
+            return p
+        if p.suffix != ".npz":
+            raise _invalid("path", f"expected a .npz or .nc file name, got {p.name!r}")
+        arrays: dict[str, Any] = {f"data_{k}": v for k, v in self.data.items()}
+        arrays.update({f"axis_{k}": v for k, v in self.axes.items()})
+        np.savez(
+            p,
+            poses=self.poses,
+            status=self.status,
+            messages=np.array(self.messages, dtype=str),
+            grid_shape=np.array(self.grid_shape, dtype=np.int64),
+            cable_names=np.array(self.cable_names, dtype=str),
+            load_wrench=np.asarray(self.load.get("wrench", np.zeros(6))),
+            load_added_mass=np.array(float(self.load.get("added_mass", 0.0))),
+            **arrays,
+        )
+        return p
+
+    @classmethod
+    def load_file(cls, path: str | Path) -> SweepResult:
+        """Read a result written by :meth:`save` (``.npz`` or ``.nc``)."""
+        p = Path(path)
+        if p.suffix == ".nc":
+            import xarray as xr
+
+            ds = xr.load_dataset(p, engine="scipy")
+            gridded = "x" in ds.dims
+            shape = tuple(int(ds.sizes[d]) for d in ("x", "y", "z")) if gridded else ()
+            n = int(np.prod(shape)) if gridded else int(ds.sizes["pose"])
+            data = {}
+            for k, v in ds.data_vars.items():
+                if k in ("status", "poses"):
+                    continue
+                arr = np.asarray(v.values)
+                data[str(k)] = arr.reshape(n, -1) if "cable" in v.dims else arr.reshape(n)
+            return cls(
+                poses=np.asarray(ds["poses"].values).reshape(n, 6),
+                status=np.asarray(ds["status"].values).reshape(n).astype(np.int32),
+                messages=[""] * n,
+                data=data,
+                grid_shape=shape,
+                axes={d: np.asarray(ds[d].values) for d in ("x", "y", "z")} if gridded else {},
+                cable_names=tuple(str(c) for c in ds["cable"].values),
+                load={
+                    "wrench": np.asarray(ds.attrs["load_wrench"]).reshape(6),
+                    "added_mass": float(ds.attrs["load_added_mass"]),
+                },
+            )
+        with np.load(p) as z:
+            data = {k[5:]: z[k] for k in z.files if k.startswith("data_")}
+            axes = {k[5:]: z[k] for k in z.files if k.startswith("axis_")}
+            return cls(
+                poses=z["poses"],
+                status=z["status"],
+                messages=[str(s) for s in z["messages"]],
+                data=data,
+                grid_shape=tuple(int(v) for v in z["grid_shape"]),
+                axes=axes,
+                cable_names=tuple(str(s) for s in z["cable_names"]),
+                load={"wrench": z["load_wrench"], "added_mass": float(z["load_added_mass"])},
+            )
+
+
+def _run_chunk(
+    robot: Robot,
+    poses: FloatArray,
+    wrench: FloatArray,
+    added_mass: float,
+    flags: dict[str, bool],
+    parallel: bool,
+    threads: int | None,
+) -> dict[str, Any]:
+    return dict(
+        _core.workspace_sweep(
+            core_robot(robot),
+            np.require(poses, np.float64, ["C", "A"]),
+            np.require(wrench, np.float64, ["C", "A"]),
+            added_mass,
+            parallel=parallel,
+            threads=threads,
+            **flags,
+        )
+    )
+
+
+def _progress(done: int, total: int) -> None:
+    width = 30
+    filled = int(width * done / max(total, 1))
+    sys.stderr.write(f"\rsweep [{'#' * filled}{'.' * (width - filled)}] {done}/{total}")
+    if done >= total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def sweep(
+    robot: Robot,
+    poses: Sequence[Pose] | ArrayLike,
+    *,
+    quantities: Sequence[str] = QUANTITIES,
+    load: float | ArrayLike | None = None,
+    parallel: bool = True,
+    progress: bool = True,
+    threads: int | None = None,
+    chunk: int = 2048,
+    client: Any = None,
+) -> SweepResult:
+    """Evaluate the statics and dynamics quantities at many poses.
+
+    Parameters
+    ----------
+    robot : Robot
+    poses : PoseGrid, sequence of Pose or array_like, shape (N, 6)
+        E.g. from :func:`grid`.
+    quantities : sequence of str, optional
+        Any of ``"statics"`` (always computed), ``"stiffness"``, ``"pose_error"``,
+        ``"frequency"``.
+    load : float or array_like, optional
+        The working load of the pose error: an added mass at the centre of mass [kg] or a
+        wrench (6 numbers). Default: 10 % of the platform mass.
+    parallel : bool, optional
+        Use all cores (results are identical either way).
+    progress : bool, optional
+        Show a progress bar on stderr (only when it is a terminal).
+    threads : int, optional
+        Worker threads (default: one per core).
+    chunk : int, optional
+        Poses per Rust call (Ctrl-C is checked between chunks) or per Dask task.
+    client : distributed.Client, optional
+        Run the chunks on this Dask cluster; the robot is sent to the workers once.
+
+    Returns
+    -------
+    SweepResult
+        Failed poses have NaN and a non-zero status; one warning summarises them.
+    """
+    bad = [q for q in quantities if q not in QUANTITIES]
+    if bad:
+        raise _invalid("quantities", f"unknown {bad}; expected some of {list(QUANTITIES)}")
+    if not isinstance(chunk, (int, np.integer)) or chunk < 1:
+        raise _invalid("chunk", f"expected a positive integer, got {chunk!r}")
+    core_robot(robot)
+    shape = getattr(poses, "grid_shape", ())
+    axes = getattr(poses, "axes", {})
+    p = _poses_array(robot, np.asarray(poses) if isinstance(poses, PoseGrid) else poses)
+    if load is None:
+        wrench, added = np.zeros(6), 0.1 * robot.platform.mass
+    elif np.ndim(load) == 0:
+        added = float(as_float_array("load", load))
+        if not (np.isfinite(added) and added >= 0):
+            raise _invalid("load", f"an added mass must be finite and >= 0 kg, got {load!r}")
+        wrench = np.zeros(6)
+    else:
+        wrench, added = _wrench_array(robot, load, "load"), 0.0
+    flags = {q: q in quantities for q in ("stiffness", "pose_error", "frequency")}
+    n = p.shape[0]
+    bounds = [(a, min(a + chunk, n)) for a in range(0, n, chunk)] or [(0, 0)]
+    show = progress and sys.stderr.isatty()
+    parts: list[dict[str, Any]] = []
+    if client is not None:
+        robot_future = client.scatter(robot, broadcast=True)
+        futures = [
+            client.submit(
+                _run_chunk, robot_future, p[a:b], wrench, added, flags, False, 1, pure=False
+            )
+            for a, b in bounds
+        ]
+        for i, fut in enumerate(futures):
+            parts.append(fut.result())
+            if show:
+                _progress(i + 1, len(futures))
+    else:
+        for i, (a, b) in enumerate(bounds):
+            parts.append(_run_chunk(robot, p[a:b], wrench, added, flags, parallel, threads))
+            if show:
+                _progress(i + 1, len(bounds))
+    m = robot.m
+    data: dict[str, FloatArray] = {}
+    for key in parts[0]:
+        if key in ("status", "messages"):
+            continue
+        col = np.concatenate([d[key] for d in parts])
+        data[key] = col.reshape(n, m) if key in PER_CABLE else col
+    status = np.concatenate([d["status"] for d in parts]).astype(np.int32)
+    messages = [msg for d in parts for msg in d["messages"]]
+    report_failures(status, "workspace.sweep")
+    return SweepResult(
+        poses=p,
+        status=status,
+        messages=messages,
+        data=data,
+        grid_shape=tuple(shape),
+        axes=dict(axes),
+        cable_names=robot.cable_names,
+        load={"wrench": wrench, "added_mass": added},
+    )
