@@ -50,6 +50,18 @@ impl Cable {
     }
 }
 
+/// `√(a² + b²)`: the plain formula where it cannot overflow or underflow (an order of
+/// magnitude faster than `hypot`, same accuracy to an ulp there), `hypot` elsewhere.
+#[inline]
+fn norm2(a: f64, b: f64) -> f64 {
+    let m = a.abs().max(b.abs());
+    if m > 1e-150 && m < 1e150 {
+        (a * a + b * b).sqrt()
+    } else {
+        a.hypot(b)
+    }
+}
+
 /// `asinh(t)/t`, exact at `t = 0`.
 #[inline]
 fn asinhc(t: f64) -> f64 {
@@ -100,8 +112,8 @@ impl State {
     fn unchecked(fx: f64, fz: f64, cable: &Cable) -> Result<Self, CdprError> {
         let Cable { l0, weight: w, .. } = *cable;
         let fa = fz - w * l0;
-        let tau_b = fx.hypot(fz);
-        let tau_a = fx.hypot(fa);
+        let tau_b = norm2(fx, fz);
+        let tau_a = norm2(fx, fa);
         let lowest_inside = fz > 0.0 && fa < 0.0;
         if fx == 0.0 && !((fz < 0.0 && fa < 0.0) || (fz > 0.0 && fa > 0.0)) {
             return Err(CdprError::invalid(
@@ -288,7 +300,8 @@ fn initial_force(x: f64, z: f64, cable: &Cable) -> (f64, f64) {
     let wn = w * x / chord;
     let a = wn * wn * l0 * l0 * l0 / 24.0;
     let g = |tau: f64| l0 * tau / ea - a / (tau * tau) - (chord - l0);
-    // Newton in ln τ on the increasing function g, from an upper bound of its root:
+    // Newton in ln τ on the increasing function g, from an upper bound of its root (to 1e-4:
+    // only a start for the exact solve):
     // T1 + T2 when l0 ≤ chord, min(T2, sqrt(a/(l0 − chord))) otherwise, with T1 = EA (chord −
     // l0)/l0 the straight-spring tension and T2 = (a EA/l0)^(1/3) the level, exactly-long one.
     let t2 = (a * ea / l0).cbrt();
@@ -306,7 +319,7 @@ fn initial_force(x: f64, z: f64, cable: &Cable) -> (f64, f64) {
         }
         let step = (-gt / dg).clamp(-2.0, 2.0);
         tau *= step.exp();
-        if step.abs() < 1e-10 {
+        if step.abs() < 1e-4 {
             break;
         }
     }
