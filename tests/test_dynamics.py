@@ -85,6 +85,7 @@ def test_wittrick_williams_count_is_monotone_and_matches_the_modes():
 
 
 @pytest.mark.parametrize("name", ["r8", "cogiro"])
+@pytest.mark.filterwarnings("ignore::cdpr_fast.errors.ModelValidityWarning")
 def test_first_ten_modes_agree_with_the_fe_model_of_the_whole_robot(name):
     robot, st = ROBOTS[name], statics(name)
     dsm = D.natural_frequencies(robot, st, n_modes=10)
@@ -256,3 +257,15 @@ def test_bad_input():
         D.natural_frequencies(robot, st, method="fe", elements=0)
     empty = D.natural_frequencies(robot, st, fmax=1e-3)
     assert empty.frequencies.size == 0
+
+
+def test_log_determinant_dips_at_the_natural_frequencies():
+    robot, st = ROBOTS["cogiro"], statics("cogiro")
+    f = D.natural_frequencies(robot, st, n_modes=3).frequencies
+    w = 2 * np.pi * np.array([f[0] * (1 - 1e-3), f[0], f[0] * (1 + 1e-3)])
+    logabs, phase = D.log_determinant(robot, st, w)
+    assert logabs[1] < logabs[0] - 3 and logabs[1] < logabs[2] - 3
+    k = D.dynamic_stiffness(robot, st, w[:1])[0]
+    sign, ref = np.linalg.slogdet(k)
+    assert logabs[0] == pytest.approx(ref, rel=1e-10)
+    assert abs(phase[0] - np.angle(sign)) < 1e-9 or abs(abs(phase[0]) - np.pi) < 1e-9

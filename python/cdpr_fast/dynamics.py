@@ -36,6 +36,7 @@ __all__ = [
     "dsm_core",
     "dynamic_stiffness",
     "frequency_response",
+    "log_determinant",
     "mass_matrix",
     "natural_frequencies",
 ]
@@ -178,6 +179,37 @@ def dynamic_stiffness(
     core = dsm_core(robot, statics)
     out = core.damped(w, loss_factor=eta, damp_tension=damp_tension, viscous=c)
     return out.reshape(w.size, robot.dof, robot.dof)
+
+
+def log_determinant(
+    robot: Robot,
+    statics: StaticsResult,
+    omega: ArrayLike,
+    *,
+    damping: float = 0.0,
+    viscous: float = 0.0,
+    damp_tension: bool = True,
+) -> tuple[FloatArray, FloatArray]:
+    """``(log |det K_R(ω)|, arg det K_R(ω))``, like :func:`numpy.linalg.slogdet` (no overflow).
+
+    Its dips mark natural frequencies, but sign changes of the real determinant are not a
+    reliable mode count (the cable DSMs have poles): use :func:`natural_frequencies`.
+
+    Parameters
+    ----------
+    robot, statics, omega, damping, viscous, damp_tension
+        As in :func:`dynamic_stiffness`.
+
+    Returns
+    -------
+    logabs, phase : numpy.ndarray, shape (n,)
+        Natural log of the modulus, and the phase in (−π, π] [rad].
+    """
+    w = _omegas("omega", omega, hz=False)
+    eta, c = _damping(damping, viscous)
+    core = dsm_core(robot, statics)
+    logabs, phase = core.slogdet(w, loss_factor=eta, damp_tension=damp_tension, viscous=c)
+    return np.asarray(logabs), np.asarray(phase)
 
 
 @dataclass(frozen=True)
@@ -524,6 +556,20 @@ def _shapes(
             share[i] = e_cable / (e_cable + e_plat)
             labels.append("cable" if share[i] > 0.5 else "platform")
         k += g_size
+    # A mode whose platform moves but that lies next to a cable pole (J0 jumps within 1e-6,
+    # outside the converged bracket): the DSM is near-singular and near-infinite there, so its
+    # shape and label are ill-conditioned.
+    near = 1e-6
+    j0_a, _ = core.counts(omega * (1 - near), fe=fe)
+    j0_b, _ = core.counts(omega * (1 + near), fe=fe)
+    close = (j0_b > j0_a) & (j0_hi == j0_lo)
+    if close.any():
+        warnings.warn(
+            f"natural frequencies {np.round(f[close], 6).tolist()} Hz lie within {near:g} of a "
+            "cable's clamped frequency: their mode shapes and labels are ill-conditioned",
+            ModelValidityWarning,
+            stacklevel=3,
+        )
     return Modes(
         frequencies=f,
         multiplicity=mult,

@@ -236,6 +236,37 @@ impl DsmCable {
         r * kb * r.transpose()
     }
 
+    /// Free–free 6×6 DSM of the cable in its chord frame, DOF order
+    /// `(A: e_c, e_n, e_v, B: e_c, e_n, e_v)` (§4.3): the in-plane 4×4 with
+    /// `K11 = K33 = −K13 = K_a`, `K12 = K14 = −K_aψ`, `K23 = K34 = K_aψ`, `K22 = K44 = K_ww`,
+    /// `K24`, and the out-of-plane string `[[K_vv, −(T/l) ω̄/sin ω̄], [·, K_vv]]`.
+    pub fn free_free(&self, omega: f64) -> nalgebra::Matrix6<f64> {
+        let e = self.local(omega);
+        let x = self.omega_bar(omega);
+        let kv13 = -self.tension / self.l * x_over_sin(x);
+        let (ca, na, va) = (0, 1, 2); // A: chord, normal, out-of-plane
+        let (cb, nb, vb) = (3, 4, 5); // B: chord, normal, out-of-plane
+        let mut k = nalgebra::Matrix6::zeros();
+        let mut set = |i: usize, j: usize, val: f64| {
+            k[(i, j)] = val;
+            k[(j, i)] = val;
+        };
+        set(ca, ca, e.ka);
+        set(cb, cb, e.ka);
+        set(ca, cb, -e.ka);
+        set(ca, na, -e.kapsi);
+        set(ca, nb, -e.kapsi);
+        set(na, cb, e.kapsi);
+        set(cb, nb, e.kapsi);
+        set(na, na, e.kww);
+        set(nb, nb, e.kww);
+        set(na, nb, e.k24);
+        set(va, va, e.kvv);
+        set(vb, vb, e.kvv);
+        set(va, vb, kv13);
+        k
+    }
+
     /// Number of clamped–clamped natural frequencies of the cable below `omega` (§5.2):
     /// in-plane antisymmetric, in-plane symmetric and out-of-plane.
     pub fn j0(&self, omega: f64) -> u32 {
@@ -373,6 +404,24 @@ impl RobotDsm {
             .map(|c| c.world(&c.local_damped(omega, damping)))
             .collect();
         self.assemble(omega, &blocks)
+    }
+
+    /// `(log |det K_R|, arg det K_R)` of the damped robot DSM (no overflow, unlike det).
+    pub fn slogdet(&self, omega: f64, damping: &Damping) -> (f64, f64) {
+        let lu = self.matrix_damped(omega, damping).lu();
+        let u = lu.u();
+        let mut logabs = 0.0;
+        let mut phase = 0.0;
+        for i in 0..u.nrows() {
+            let d = u[(i, i)];
+            logabs += d.norm().ln();
+            phase += d.arg();
+        }
+        if lu.p().determinant::<f64>() < 0.0 {
+            phase += PI;
+        }
+        let phase = (phase + PI).rem_euclid(2.0 * PI) - PI;
+        (logabs, phase)
     }
 
     /// Σ J0ᵢ(ω): clamped-cable natural frequencies below `omega`.
@@ -609,6 +658,31 @@ mod tests {
         let c = cable(10.0);
         let e = c.local(1e-9);
         assert!((e.k24 + c.tension / c.l).abs() <= 1e-9 * c.tension / c.l);
+    }
+
+    #[test]
+    fn free_free_matrix_is_symmetric_and_its_clamped_b_block_is_the_3x3() {
+        for l2 in [0.0, 3.0, 80.0] {
+            let c = cable(l2);
+            for w in [1e-3, 4.0, 11.0, 27.0] {
+                let k = c.free_free(w);
+                assert!((k - k.transpose()).amax() == 0.0);
+                // A clamped: the B block (rows/cols 3..6) is the 3×3 DSM at B.
+                let e = c.local(w);
+                let b = k.fixed_view::<3, 3>(3, 3);
+                let expect = Matrix3::new(e.ka, e.kapsi, 0.0, e.kapsi, e.kww, 0.0, 0.0, 0.0, e.kvv);
+                assert!((b - expect).amax() <= 1e-12 * expect.amax());
+            }
+            // Static limit: rigid translations of both ends cost no force (massless string
+            // with constant axial stiffness): K (1,0,0,1,0,0) = 0 and K (0,1,0,0,1,0) = 0.
+            let k = c.free_free(1e-9);
+            let t = nalgebra::Vector6::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);
+            let n = nalgebra::Vector6::new(0.0, 1.0, 0.0, 0.0, 1.0, 0.0);
+            let v = nalgebra::Vector6::new(0.0, 0.0, 1.0, 0.0, 0.0, 1.0);
+            for u in [t, n, v] {
+                assert!((k * u).amax() <= 1e-9 * k.amax(), "{}", k * u);
+            }
+        }
     }
 
     #[test]

@@ -16,6 +16,9 @@ use pyo3::types::PyDict;
 /// `(Σ J0, s{K_R})` arrays of a count batch.
 type CountArrays<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>);
 
+/// Two float arrays of one batch.
+type FloatPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// The robot DSM at one catenary statics solution, built once; optionally with FE chains.
 #[pyclass(frozen, name = "DsmCore", module = "cdpr_fast._core")]
 pub struct PyDsm {
@@ -238,6 +241,30 @@ impl PyDsm {
             })
         })?;
         Ok(flat(ms).into_pyarray(py))
+    }
+
+    /// `(log |det K_R|, arg det K_R)` of the damped robot DSM at many frequencies.
+    #[pyo3(signature = (omegas, *, loss_factor=0.0, damp_tension=false, viscous=0.0))]
+    fn slogdet<'py>(
+        &self,
+        py: Python<'py>,
+        omegas: PyReadonlyArray1<'py, f64>,
+        loss_factor: f64,
+        damp_tension: bool,
+        viscous: f64,
+    ) -> PyResult<FloatPair<'py>> {
+        let w = omegas.as_slice()?;
+        check_omegas(w).map_err(|e| to_pyerr(py, e))?;
+        let damping = Damping {
+            loss_factor,
+            tension: damp_tension,
+            viscous,
+        };
+        let items = run(py, None, || {
+            map_indexed(w.len(), true, |k| self.dsm.slogdet(w[k], &damping))
+        })?;
+        let (a, b): (Vec<f64>, Vec<f64>) = items.into_iter().unzip();
+        Ok((a.into_pyarray(py), b.into_pyarray(py)))
     }
 
     /// World-frame undamped 3×3 cable blocks at many frequencies, `(n, m, 3, 3)` flat.
