@@ -299,3 +299,19 @@ def test_forward_and_stiffness_bad_input():
     with pytest.warns(InvalidInputWarning):
         b = S.inverse_statics_batch(robot, [[0, 0, 1, 0, 0, 0], [np.nan, 0, 1, 0, 0, 0]])
     assert b.status[0] == 0 and b.status[1] == 1
+
+
+def test_forward_spring_from_slack_straight_cables():
+    """Catenary-commanded lengths exceed the chords: every straight cable starts slack and the
+    spring model's platform must sink until they tighten (Levenberg–Marquardt start)."""
+    robot = ROBOTS["r8"]
+    st = S.inverse_statics(robot, robot.home_pose)
+    chords = np.linalg.norm(
+        robot.home_pose.transform(robot.attachments) - robot.exit_points, axis=1
+    )
+    assert (st.unstrained_lengths > chords).all()
+    fw = S.forward_statics(robot, st.unstrained_lengths, model="spring")
+    assert fw.success and fw.stable and not fw.slack.any()
+    assert -3e-3 < fw.pose.position[2] - robot.home_pose.position[2] < -2e-3
+    weight = robot.platform.mass * G
+    assert np.linalg.norm(equilibrium_residual(robot, fw)) <= 1e-9 * weight

@@ -105,13 +105,12 @@ def _broadcast(
         names = ", ".join([*arrays, *vecs])
         raise InvalidInputError(f"{names}: shapes do not broadcast ({exc})") from None
     # C-contiguous and aligned (arrays from zero-copy deserialisation may be misaligned).
-    req = ["C", "A"]
     out = {
-        k: np.require(np.broadcast_to(a, shape).reshape(-1), np.float64, req)
+        k: np.require(np.broadcast_to(a, shape).reshape(-1), np.float64, ["C", "A"])
         for k, a in arrays.items()
     }
     for k, v in vecs.items():
-        out[k] = np.require(np.broadcast_to(v, (*shape, 3)).reshape(-1), np.float64, req)
+        out[k] = np.require(np.broadcast_to(v, (*shape, 3)).reshape(-1), np.float64, ["C", "A"])
     return shape, out
 
 

@@ -471,10 +471,11 @@ def forward_statics(
     """Equilibrium pose of the platform for given unstrained cable lengths.
 
     Newton iteration on the wrench balance with the Cartesian stiffness of the model as the
-    exact Jacobian, rotations composed on SO(3), from ``initial_pose``. Several equilibria may
-    exist: the one reached from ``initial_pose`` is returned with ``stable`` telling whether
-    its stiffness is positive definite. For ``"spring"``, straight cables shorter than their
-    chord carry no force and are flagged in ``slack``.
+    exact Jacobian, rotations composed on SO(3), from ``initial_pose`` (Levenberg–Marquardt
+    damped where the Newton step fails, e.g. when straight cables start slack). Several
+    equilibria may exist: the one reached from ``initial_pose`` is returned with ``stable``
+    telling whether its stiffness is positive definite. For ``"spring"``, straight cables whose
+    unstrained length exceeds their chord carry no force and are flagged in ``slack``.
 
     Parameters
     ----------

@@ -938,6 +938,7 @@ pub fn forward(
     let mut rn = residual_norm(robot, &r);
     let mut iterations = 0;
     let mut converged = rn <= opts.rtol * scale;
+    let mut mu = 0.0f64; // Levenberg–Marquardt damping (0: Newton)
     while !converged && iterations < opts.max_iter {
         iterations += 1;
         let st = Statics {
@@ -952,35 +953,57 @@ pub fn forward(
         };
         let k = cartesian(robot, &st, stiff_model)?;
         let rhs = DVector::from_iterator(dof, r.iter().take(dof).copied());
-        let Some(dx) = k.clone().lu().solve(&rhs) else {
-            return Err(CdprError::NotConverged {
-                what: "forward statics (singular stiffness)".into(),
-                iterations,
-                residual: rn / scale,
-            });
-        };
-        let (dp, dt) = if dof == 6 {
-            (
-                Vector3::new(dx[0], dx[1], dx[2]),
-                Vector3::new(dx[3], dx[4], dx[5]),
-            )
-        } else {
-            (Vector3::new(dx[0], dx[1], dx[2]), Vector3::zeros())
-        };
-        let mut alpha = 1.0;
+        // Levenberg–Marquardt scaling: the stiffness with every cable taut (positive on the
+        // diagonal even when straight cables are slack and the exact Jacobian is singular).
+        let mut taut = st.clone();
+        for c in &mut taut.cables {
+            c.slack = false;
+        }
+        let kt = cartesian(robot, &taut, stiff_model)?;
+        let diag = DVector::from_fn(dof, |i, _| kt[(i, i)].abs().max(1e-12 * kt.amax()));
         let mut accepted = None;
-        for _ in 0..40 {
-            let trial = pose.increment(&(dp * alpha), &(dt * alpha));
-            if let Ok(c) = cables_at(robot, &trial, l0, model, Some(&cables), &opts.cable) {
-                let e = external_wrench(robot, &trial, load);
-                let rt = wrench_residual(&c, &e);
-                let rtn = residual_norm(robot, &rt);
-                if rtn < rn || rtn <= opts.rtol * scale {
-                    accepted = Some((trial, c, e, rt, rtn));
-                    break;
-                }
+        let mut alpha = 1.0;
+        let (mut dp, mut dt) = (Vector3::zeros(), Vector3::zeros());
+        for _attempt in 0..16 {
+            let mut a = k.clone();
+            for i in 0..dof {
+                a[(i, i)] += mu * diag[i];
             }
-            alpha *= 0.5;
+            let step = a
+                .lu()
+                .solve(&rhs)
+                .filter(|dx| dx.iter().all(|v| v.is_finite()));
+            let Some(dx) = step else {
+                mu = if mu == 0.0 { 1e-3 } else { mu * 10.0 };
+                continue;
+            };
+            (dp, dt) = if dof == 6 {
+                (
+                    Vector3::new(dx[0], dx[1], dx[2]),
+                    Vector3::new(dx[3], dx[4], dx[5]),
+                )
+            } else {
+                (Vector3::new(dx[0], dx[1], dx[2]), Vector3::zeros())
+            };
+            alpha = 1.0;
+            for _ in 0..20 {
+                let trial = pose.increment(&(dp * alpha), &(dt * alpha));
+                if let Ok(c) = cables_at(robot, &trial, l0, model, Some(&cables), &opts.cable) {
+                    let e = external_wrench(robot, &trial, load);
+                    let rt = wrench_residual(&c, &e);
+                    let rtn = residual_norm(robot, &rt);
+                    if rtn < rn || rtn <= opts.rtol * scale {
+                        accepted = Some((trial, c, e, rt, rtn));
+                        break;
+                    }
+                }
+                alpha *= 0.5;
+            }
+            if accepted.is_some() {
+                mu = if mu < 1e-9 { 0.0 } else { mu * 0.1 };
+                break;
+            }
+            mu = if mu == 0.0 { 1e-3 } else { mu * 10.0 };
         }
         let Some((p, c, e, rt, rtn)) = accepted else {
             // No decrease possible: the residual is at its round-off floor (the cable forces

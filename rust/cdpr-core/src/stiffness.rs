@@ -68,6 +68,9 @@ pub fn cartesian(
     let (fg, c) = gravity_of(robot, st);
     let mut parts = Vec::with_capacity(st.cables.len());
     for cs in &st.cables {
+        if cs.slack {
+            continue; // a slack straight cable carries no force and has no stiffness
+        }
         let e = cs.chord_direction();
         let eet = e * e.transpose();
         match model {

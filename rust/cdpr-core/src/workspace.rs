@@ -5,7 +5,7 @@
 //! do not depend on the number of threads.
 
 use crate::dsm::{platform_mass, RobotDsm};
-use crate::error::CdprError;
+use crate::error::{CdprError, Status};
 use crate::robot::{Pose, Robot};
 use crate::statics::{forward, inverse, Load, Model, StaticsOptions};
 use crate::stiffness::{cartesian, StiffnessModel};
@@ -66,6 +66,11 @@ pub struct SweepPoint {
     pub first_frequency: [f64; 3],
     /// Clamped-cable natural frequencies below the first sag-static (platform) frequency.
     pub cable_modes_below_platform: u32,
+    /// Status of the pose error (a forward solve under the load can fail where the statics
+    /// succeeded; its fields are then NaN and the rest of the pose is kept).
+    pub pose_error_status: Status,
+    /// Status of the frequencies (e.g. an unstable equilibrium).
+    pub frequency_status: Status,
 }
 
 fn block_min(k: &DMatrix<f64>, start: usize) -> f64 {
@@ -94,12 +99,66 @@ fn min_eigen(k: &DMatrix<f64>, m: &DMatrix<f64>) -> Result<f64, CdprError> {
     Ok(SymmetricEigen::new(a).eigenvalues.min())
 }
 
+/// First natural frequencies `[DSM, spring, sag-static]` [rad/s] and the clamped-cable modes
+/// below the sag-static one.
+fn first_frequencies(
+    robot: &Robot,
+    pose: &Pose,
+    dsm: &RobotDsm,
+    kc: &DMatrix<f64>,
+    ks: &DMatrix<f64>,
+    rtol: f64,
+) -> Result<([f64; 3], u32), CdprError> {
+    let mass = platform_mass(robot, pose, 0.0);
+    let w_sag = min_eigen(kc, &mass)?;
+    let w_spr = min_eigen(ks, &mass)?;
+    if w_sag.is_nan() || w_sag <= 0.0 {
+        return Err(CdprError::Degenerate {
+            context: "unstable equilibrium: the catenary stiffness is not positive definite".into(),
+        });
+    }
+    let w_sag = w_sag.sqrt();
+    let below = dsm.j0(w_sag);
+    // First DSM frequency: bisection on the Wittrick–Williams count J(ω) ≥ 1.
+    let count = |w: f64| {
+        let (j0, s) = dsm.count(w);
+        j0 + s
+    };
+    if count(0.0) != 0 {
+        return Err(CdprError::Degenerate {
+            context: "unstable equilibrium: the robot DSM is indefinite at zero frequency".into(),
+        });
+    }
+    let mut hi = w_sag;
+    let mut grow = 0;
+    while count(hi) < 1 {
+        hi *= 2.0;
+        grow += 1;
+        if grow > 60 {
+            return Err(CdprError::NotConverged {
+                what: "first natural frequency (no mode found)".into(),
+                iterations: grow,
+                residual: f64::NAN,
+            });
+        }
+    }
+    let mut lo = 0.0;
+    while hi - lo > rtol * hi {
+        let mid = 0.5 * (lo + hi);
+        if count(mid) >= 1 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(([0.5 * (lo + hi), w_spr.max(0.0).sqrt(), w_sag], below))
+}
+
 /// Every sweep quantity at one pose.
 ///
 /// # Errors
-/// The first error of the inverse statics (infeasible pose, ...); later failures (forward
-/// statics under the load, an unstable equilibrium) are errors too, so a pose is either
-/// complete or failed.
+/// An error of the inverse statics (infeasible pose, ...) fails the pose. A failure of the
+/// pose error or of the frequencies only empties those fields, with its own status.
 pub fn sweep_pose(
     robot: &Robot,
     pose: &Pose,
@@ -123,6 +182,8 @@ pub fn sweep_pose(
         rotation_error: [nan; 2],
         first_frequency: [nan; 3],
         cable_modes_below_platform: 0,
+        pose_error_status: Status::Ok,
+        frequency_status: Status::Ok,
     };
     let dsm = RobotDsm::new(robot, &cat)?;
     p.max_lambda2 = dsm.cables.iter().map(|c| c.lambda2).fold(0.0, f64::max);
@@ -133,60 +194,31 @@ pub fn sweep_pose(
         p.min_rotational_stiffness = [block_min(&kc, 3), block_min(&ks, 3)];
     }
     if opts.pose_error {
-        let fc = forward(robot, &l0, Model::Catenary, &opts.load, pose, &opts.statics)?;
-        let fs = forward(robot, &l0s, Model::Spring, &opts.load, pose, &opts.statics)?;
-        let (ec, es) = (fc.pose.error(pose), fs.pose.error(pose));
-        p.pose_error = [ec.fixed_rows::<3>(0).norm(), es.fixed_rows::<3>(0).norm()];
-        p.rotation_error = [ec.fixed_rows::<3>(3).norm(), es.fixed_rows::<3>(3).norm()];
+        let errors = || -> Result<([f64; 2], [f64; 2]), CdprError> {
+            let fc = forward(robot, &l0, Model::Catenary, &opts.load, pose, &opts.statics)?;
+            let fs = forward(robot, &l0s, Model::Spring, &opts.load, pose, &opts.statics)?;
+            let (ec, es) = (fc.pose.error(pose), fs.pose.error(pose));
+            Ok((
+                [ec.fixed_rows::<3>(0).norm(), es.fixed_rows::<3>(0).norm()],
+                [ec.fixed_rows::<3>(3).norm(), es.fixed_rows::<3>(3).norm()],
+            ))
+        };
+        match errors() {
+            Ok((pe, re)) => {
+                p.pose_error = pe;
+                p.rotation_error = re;
+            }
+            Err(e) => p.pose_error_status = e.status(),
+        }
     }
     if opts.frequency {
-        let mass = platform_mass(robot, pose, 0.0);
-        let w_sag = min_eigen(&kc, &mass)?;
-        let w_spr = min_eigen(&ks, &mass)?;
-        if w_sag.is_nan() || w_sag <= 0.0 {
-            return Err(CdprError::Degenerate {
-                context: "unstable equilibrium: the catenary stiffness is not positive definite"
-                    .into(),
-            });
-        }
-        let w_sag = w_sag.sqrt();
-        p.first_frequency[1] = w_spr.max(0.0).sqrt();
-        p.first_frequency[2] = w_sag;
-        p.cable_modes_below_platform = dsm.j0(w_sag);
-        // First DSM frequency: bisection on the Wittrick–Williams count J(ω) ≥ 1.
-        let count = |w: f64| {
-            let (j0, s) = dsm.count(w);
-            j0 + s
-        };
-        if count(0.0) != 0 {
-            return Err(CdprError::Degenerate {
-                context: "unstable equilibrium: the robot DSM is indefinite at zero frequency"
-                    .into(),
-            });
-        }
-        let mut hi = w_sag;
-        let mut grow = 0;
-        while count(hi) < 1 {
-            hi *= 2.0;
-            grow += 1;
-            if grow > 60 {
-                return Err(CdprError::NotConverged {
-                    what: "first natural frequency (no mode found)".into(),
-                    iterations: grow,
-                    residual: f64::NAN,
-                });
+        match first_frequencies(robot, pose, &dsm, &kc, &ks, opts.rtol_frequency) {
+            Ok((f, n)) => {
+                p.first_frequency = f;
+                p.cable_modes_below_platform = n;
             }
+            Err(e) => p.frequency_status = e.status(),
         }
-        let mut lo = 0.0;
-        while hi - lo > opts.rtol_frequency * hi {
-            let mid = 0.5 * (lo + hi);
-            if count(mid) >= 1 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        p.first_frequency[0] = 0.5 * (lo + hi);
     }
     Ok(p)
 }

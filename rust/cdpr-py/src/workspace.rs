@@ -63,6 +63,8 @@ pub fn workspace_sweep<'py>(
         ("first_frequency_spring", vec![nan; n], 1),
         ("first_frequency_sag_static", vec![nan; n], 1),
         ("cable_modes_below_first_platform_mode", vec![nan; n], 1),
+        ("pose_error_status", vec![nan; n], 1),
+        ("frequency_status", vec![nan; n], 1),
     ];
     let mut status = vec![Status::Ok.code(); n];
     let mut messages = vec![String::new(); n];
@@ -83,11 +85,13 @@ pub fn workspace_sweep<'py>(
                     s.first_frequency[0] * hz,
                     s.first_frequency[1] * hz,
                     s.first_frequency[2] * hz,
-                    if frequency {
+                    if frequency && s.frequency_status == Status::Ok {
                         s.cable_modes_below_platform as f64
                     } else {
                         nan
                     },
+                    s.pose_error_status.code() as f64,
+                    s.frequency_status.code() as f64,
                 ];
                 let vectors = [
                     &s.tensions,

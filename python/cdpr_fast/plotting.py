@@ -1,0 +1,597 @@
+"""Plots of robots, pose errors, natural frequencies, FRFs and workspace maps (matplotlib).
+
+matplotlib is imported only inside the functions. Each function draws on ``ax`` (or on new axes
+of a new figure when ``ax`` is None), returns the Axes and never calls ``plt.show()``. No physics
+is computed here: every function plots results of :mod:`cdpr_fast.statics`,
+:mod:`cdpr_fast.dynamics` or :mod:`cdpr_fast.workspace`.
+
+Units on the axes: positions in m, pose errors in mm (mrad for rotations), frequencies in Hz,
+receptances in m/N (translations) or rad/(N m) (rotations).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import InvalidInputError
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from .dynamics import FrequencyResponse, Modes
+    from .robot import Robot
+    from .statics import PoseErrorResult, StaticsResult
+
+__all__ = [
+    "QUANTITY_UNITS",
+    "mode_labels",
+    "plot_frequencies",
+    "plot_frf",
+    "plot_pose_error",
+    "plot_robot",
+    "plot_workspace_slice",
+]
+
+FloatArray = NDArray[np.float64]
+
+DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
+
+#: Units of the sweep quantities known to :func:`plot_workspace_slice` (colorbar labels).
+QUANTITY_UNITS: dict[str, str] = {
+    "first_frequency_dsm": "Hz",
+    "first_frequency_spring": "Hz",
+    "pose_error_catenary": "m",
+    "pose_error_spring": "m",
+    "min_translational_stiffness": "N/m",
+    "min_rotational_stiffness": "N m/rad",
+    "max_lambda2": "-",
+    "cable_modes_below_first_platform_mode": "-",
+    "max_tension": "N",
+    "min_tension": "N",
+    "max_delta_l0": "m",
+}
+
+PLATFORM_COLOR = "C0"
+CABLE_COLOR = "C3"
+
+
+def _invalid(name: str, message: str) -> InvalidInputError:
+    err = InvalidInputError(f"{name}: {message}")
+    err.field = name
+    return err
+
+
+def _new_axes(projection: str | None = None) -> Axes:
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure()
+    return fig.add_subplot(projection=projection) if projection else fig.add_subplot()
+
+
+def mode_labels(modes: Modes) -> list[str]:
+    """Labels of every frequency of ``modes``, one per entry of ``modes.frequencies``.
+
+    :class:`~cdpr_fast.dynamics.Modes` gives one label per mode; should a result carry fewer
+    labels than frequencies (a group of repeated frequencies larger than the platform's degrees
+    of freedom, as older versions produced), the missing ones are cable modes (the platform has
+    at most ``dof`` independent motions, so the others keep it at rest) and are labelled
+    ``"cable"`` here.
+
+    Parameters
+    ----------
+    modes : Modes
+
+    Returns
+    -------
+    list of str
+        ``"platform"`` or ``"cable"`` for each frequency.
+    """
+    labels = list(modes.labels)
+    n = int(np.asarray(modes.frequencies).size)
+    return labels[:n] + ["cable"] * max(0, n - len(labels))
+
+
+# -- the robot --------------------------------------------------------------------------------
+
+
+def _cable_profiles(robot: Robot, statics: StaticsResult, n: int) -> FloatArray:
+    """World points (m, n, 3) along each cable of a catenary solution, from its stored forces."""
+    from .catenary import profile
+
+    a = robot.exit_points
+    b = statics.pose.transform(robot.attachments)
+    d = b - a
+    xh = np.hypot(d[:, 0], d[:, 1])
+    u = np.zeros_like(d)
+    u[:, 0] = 1.0  # any horizontal direction for a vertical cable (fx = 0 there)
+    nz = xh > 0
+    u[nz, :2] = d[nz, :2] / xh[nz, None]
+    pts = profile(
+        statics.fx,
+        statics.fz,
+        statics.unstrained_lengths,
+        robot.weight_per_length,
+        robot.axial_stiffness,
+        n=n,
+    )
+    world = a[:, None, :] + pts[..., 0:1] * u[:, None, :]
+    world[..., 2] += pts[..., 1]
+    return np.asarray(world)
+
+
+def _platform_edges(points: FloatArray) -> list[tuple[int, int]]:
+    """Edges of the convex hull of the attachment points (polygon for coplanar points)."""
+    k = points.shape[0]
+    if k < 2:
+        return []
+    centred = points - points.mean(axis=0)
+    _, sv, vt = np.linalg.svd(centred)
+    scale = max(float(sv[0]), 1e-300)
+    if k >= 4 and sv[2] > 1e-6 * scale:
+        from scipy.spatial import ConvexHull
+
+        hull = ConvexHull(points)
+        edges: set[tuple[int, int]] = set()
+        # Keep only edges between non-coplanar facets (no triangulation diagonals).
+        normals = hull.equations[:, :3]
+        facet_of_edge: dict[tuple[int, int], list[int]] = {}
+        for f, simplex in enumerate(hull.simplices):
+            for i in range(3):
+                e = (int(simplex[i]), int(simplex[(i + 1) % 3]))
+                e = (min(e), max(e))
+                facet_of_edge.setdefault(e, []).append(f)
+        for e, facets in facet_of_edge.items():
+            if len(facets) != 2 or abs(float(normals[facets[0]] @ normals[facets[1]])) < 1 - 1e-3:
+                edges.add(e)
+        return sorted(edges)
+    # Coplanar (or collinear): a polygon ordered by angle in the best-fit plane.
+    xy = centred @ vt[:2].T
+    order = np.argsort(np.arctan2(xy[:, 1], xy[:, 0]))
+    return [(int(order[i]), int(order[(i + 1) % k])) for i in range(k)]
+
+
+def plot_robot(
+    robot: Robot,
+    statics: StaticsResult,
+    ax: Axes | None = None,
+    *,
+    n: int = 51,
+    chords: bool = True,
+    annotate: bool = False,
+) -> Axes:
+    """Draw the robot in 3D: exit points, platform, sagging cable profiles and straight chords.
+
+    Parameters
+    ----------
+    robot : Robot
+    statics : StaticsResult
+        Equilibrium to draw. A ``"catenary"`` result draws each cable's elastic-catenary
+        profile (from the stored end forces, nothing is re-solved); a ``"spring"`` result
+        draws straight cables.
+    ax : mpl_toolkits.mplot3d.Axes3D, optional
+        3D axes to draw on (``projection="3d"``); new ones if None.
+    n : int, optional
+        Points per cable profile.
+    chords : bool, optional
+        Also draw the straight chords A–B dashed (the straight-cable model).
+    annotate : bool, optional
+        Write the cable names next to the exit points.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.Axes3D
+        Axes in m (world frame, z up).
+
+    Raises
+    ------
+    InvalidInputError
+        ``ax`` is not a 3D Axes, or ``n < 2``.
+    """
+    from .statics import StaticsResult
+
+    if not isinstance(statics, StaticsResult):
+        raise _invalid("statics", f"expected a StaticsResult, got {type(statics).__name__}")
+    if ax is None:
+        ax = _new_axes("3d")
+    elif getattr(ax, "name", "") != "3d":
+        raise _invalid("ax", "plot_robot needs 3D axes (add_subplot(projection='3d'))")
+    ax3: Any = ax  # mpl_toolkits.mplot3d.Axes3D (its 3D methods are untyped)
+    a = robot.exit_points
+    b = statics.pose.transform(robot.attachments)
+    if statics.model == "catenary":
+        prof = _cable_profiles(robot, statics, n)
+    else:
+        if not isinstance(n, (int, np.integer)) or n < 2:
+            raise _invalid("n", f"expected an integer >= 2, got {n!r}")
+        s = np.linspace(0.0, 1.0, int(n))
+        prof = a[:, None, :] + s[None, :, None] * (b - a)[:, None, :]
+    for i in range(robot.m):
+        label_c = "cable (catenary)" if statics.model == "catenary" else "cable (straight)"
+        ax3.plot(*prof[i].T, color=CABLE_COLOR, lw=1.2, label=label_c if i == 0 else None)
+        if chords and statics.model == "catenary":
+            ax3.plot(
+                *np.stack([a[i], b[i]]).T,
+                color="0.45",
+                lw=0.8,
+                ls="--",
+                label="chord" if i == 0 else None,
+            )
+    ax3.scatter(*a.T, color="k", marker="^", s=18, label="exit points A")
+    if annotate:
+        for name, p in zip(robot.cable_names, a, strict=True):
+            ax3.text(*p, f" {name}", fontsize=7)
+    if robot.platform.kind == "point":
+        ax3.scatter(*statics.pose.position, color=PLATFORM_COLOR, s=40, label="platform")
+    else:
+        for i, j in _platform_edges(b):
+            ax3.plot(*np.stack([b[i], b[j]]).T, color=PLATFORM_COLOR, lw=1.5)
+        ax3.scatter(*b.T, color=PLATFORM_COLOR, s=10, label="platform attachments B")
+        com = statics.pose.transform(robot.platform.center_of_mass)
+        ax3.scatter(*com, color=PLATFORM_COLOR, marker="x", s=30, label="centre of mass")
+    pts = np.concatenate([a, b, prof.reshape(-1, 3)])
+    pts = pts[np.isfinite(pts).all(axis=1)]
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    span = np.maximum(hi - lo, 1e-3 * max(float((hi - lo).max()), 1e-9))
+    ax3.set_xlim(lo[0], hi[0])
+    ax3.set_ylim(lo[1], hi[1])
+    ax3.set_zlim(lo[2], hi[2])
+    ax3.set_box_aspect(tuple(span))
+    ax3.set_xlabel("x [m]")
+    ax3.set_ylabel("y [m]")
+    ax3.set_zlabel("z [m]")
+    ax3.set_title(f"{robot.name} at {np.round(statics.pose.as_array(), 3).tolist()}")
+    ax3.legend(fontsize=7, loc="upper left")
+    return ax
+
+
+# -- pose error ---------------------------------------------------------------------------------
+
+
+def _load_axis(result: PoseErrorResult, g: float) -> tuple[FloatArray, str]:
+    masses = np.asarray(result.added_mass, dtype=float)
+    wrench = np.asarray(result.wrench, dtype=float).reshape(-1, 6)
+    if not wrench.any():
+        return masses, "added mass [kg]"
+    if not masses.any():
+        return np.linalg.norm(wrench[:, :3], axis=1), "external force |F| [N]"
+    # Both: the total added force, weight of the mass included.
+    force = wrench[:, :3].copy()
+    force[:, 2] -= masses * g
+    return np.linalg.norm(force, axis=1), "added force |F + m g| [N]"
+
+
+def plot_pose_error(
+    results: Sequence[PoseErrorResult] | Mapping[str, PoseErrorResult],
+    ax: Axes | None = None,
+    *,
+    component: Literal["x", "y", "z", "norm", "rx", "ry", "rz", "rotation"] = "z",
+    gravity: float = 9.81,
+) -> Axes:
+    """Pose error against the added load, one curve per result.
+
+    Parameters
+    ----------
+    results : sequence of PoseErrorResult, or mapping label -> PoseErrorResult
+        From :func:`cdpr_fast.statics.pose_error`; a sequence is labelled
+        ``"<model>, L0 of <commanded>"``. Catenary forward models are drawn solid, spring ones
+        dashed. Failed load cases (NaN) leave gaps.
+    ax : matplotlib.axes.Axes, optional
+    component : {"x", "y", "z", "norm", "rx", "ry", "rz", "rotation"}, optional
+        Position error component or its norm [mm], rotation-vector component or its norm
+        [mrad].
+    gravity : float, optional
+        [m/s²], only to add the weight of added masses to forces when a result mixes both.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        x: added mass [kg] (or the external force [N] for wrench loads); y: error [mm or mrad].
+    """
+    comps = ("x", "y", "z", "norm", "rx", "ry", "rz", "rotation")
+    if component not in comps:
+        raise _invalid("component", f"expected one of {', '.join(map(repr, comps))}")
+    if isinstance(results, Mapping):
+        items = list(results.items())
+    else:
+        items = [(f"{r.model}, L0 of {r.commanded}", r) for r in results]
+    if not items:
+        raise _invalid("results", "nothing to plot")
+    if ax is None:
+        ax = _new_axes()
+    xlabel = ""
+    for k, (label, r) in enumerate(items):
+        x, xlabel = _load_axis(r, gravity)
+        if component in ("x", "y", "z"):
+            y = 1e3 * r.position_error[:, "xyz".index(component)]
+        elif component == "norm":
+            y = 1e3 * np.linalg.norm(r.position_error, axis=1)
+        elif component == "rotation":
+            y = 1e3 * np.linalg.norm(r.rotation_error, axis=1)
+        else:
+            y = 1e3 * r.rotation_error[:, "xyz".index(component[1])]
+        ls = "-" if r.model == "catenary" else "--"
+        ax.plot(x, y, ls=ls, marker="o", ms=3, color=f"C{k}", label=label)
+    rot = component in ("rx", "ry", "rz", "rotation")
+    name = {"norm": "|position error|", "rotation": "|rotation error|"}.get(
+        component, f"{component} error"
+    )
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(f"{name} [{'mrad' if rot else 'mm'}]")
+    ax.axhline(0.0, color="0.7", lw=0.6)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return ax
+
+
+# -- natural frequencies ------------------------------------------------------------------------
+
+
+def plot_frequencies(
+    modes: Mapping[str, Modes] | Sequence[Modes],
+    ax: Axes | None = None,
+    *,
+    fmax: float | None = None,
+) -> Axes:
+    """Natural frequencies by method, side by side, platform and cable modes distinguished.
+
+    Parameters
+    ----------
+    modes : mapping method label -> Modes, or sequence of Modes
+        From :func:`cdpr_fast.dynamics.natural_frequencies` (a sequence is labelled by each
+        result's ``method``). Each frequency is a short horizontal bar in its method's column:
+        platform modes long and blue, cable modes short and red (labels from
+        :func:`mode_labels`); a repeated frequency carries its multiplicity.
+    ax : matplotlib.axes.Axes, optional
+    fmax : float, optional
+        Upper limit of the frequency axis [Hz] (default: the largest frequency shown).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        x: method; y: frequency [Hz].
+    """
+    items = list(modes.items()) if isinstance(modes, Mapping) else [(m.method, m) for m in modes]
+    if not items:
+        raise _invalid("modes", "nothing to plot")
+    if ax is None:
+        ax = _new_axes()
+    top = 0.0
+    for k, (_, md) in enumerate(items):
+        f = np.asarray(md.frequencies, dtype=float)
+        lab = np.array(mode_labels(md))
+        plat = lab == "platform"
+        ax.hlines(f[plat], k - 0.35, k + 0.35, color=PLATFORM_COLOR, lw=1.6)
+        ax.hlines(f[~plat], k - 0.2, k + 0.2, color=CABLE_COLOR, lw=0.9)
+        mult = np.asarray(md.multiplicity)
+        i = 0
+        while i < f.size:
+            g = max(int(mult[i]), 1)
+            if g > 1:
+                ax.annotate(f"×{g}", (k + 0.37, f[i]), fontsize=6, va="center")
+            i += g
+        if f.size:
+            top = max(top, float(np.nanmax(f)))
+    from matplotlib.lines import Line2D
+
+    ax.legend(
+        handles=[
+            Line2D([], [], color=PLATFORM_COLOR, lw=1.6, label="platform mode"),
+            Line2D([], [], color=CABLE_COLOR, lw=0.9, label="cable mode"),
+        ],
+        fontsize=8,
+        loc="upper left",
+    )
+    ax.set_xticks(range(len(items)))
+    ax.set_xticklabels([label for label, _ in items])
+    ax.set_xlim(-0.6, len(items) - 0.4)
+    ax.set_ylim(0.0, fmax if fmax is not None else 1.05 * top if top > 0 else 1.0)
+    ax.set_ylabel("natural frequency [Hz]")
+    ax.grid(True, axis="y", alpha=0.3)
+    return ax
+
+
+def plot_frf(
+    frf: FrequencyResponse,
+    ax: Axes | None = None,
+    *,
+    dof: int = 2,
+    modes: Modes | ArrayLike | None = None,
+) -> Axes:
+    """Magnitude of the direct receptance ``|H_jj|`` on a log scale, natural frequencies marked.
+
+    Parameters
+    ----------
+    frf : FrequencyResponse
+        From :func:`cdpr_fast.dynamics.frequency_response`.
+    ax : matplotlib.axes.Axes, optional
+    dof : int, optional
+        Platform degree of freedom j: 0, 1, 2 = x, y, z; 3, 4, 5 = rotations about x, y, z.
+    modes : Modes or array_like, optional
+        Natural frequencies to mark with vertical lines [Hz]: a
+        :class:`~cdpr_fast.dynamics.Modes` (platform modes blue, cable modes red, dotted) or
+        plain frequencies (grey).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        x: frequency [Hz]; y: ``|H_jj|`` [m/N or rad/(N m)].
+
+    Raises
+    ------
+    InvalidInputError
+        ``dof`` out of range.
+    """
+    ndof = frf.receptance.shape[1]
+    if not isinstance(dof, (int, np.integer)) or not 0 <= dof < ndof:
+        raise _invalid("dof", f"expected an integer in [0, {ndof - 1}], got {dof!r}")
+    if ax is None:
+        ax = _new_axes()
+    h = np.abs(frf.receptance[:, dof, dof])
+    name = DOF_NAMES[dof]
+    ax.semilogy(frf.frequencies, h, color="k", lw=1.0, label=f"|H_{name}{name}|")
+    if modes is not None:
+        from .dynamics import Modes
+
+        if isinstance(modes, Modes):
+            f = np.asarray(modes.frequencies, dtype=float)
+            lab = np.array(mode_labels(modes))
+            colors = np.where(lab == "platform", PLATFORM_COLOR, CABLE_COLOR)
+        else:
+            f = np.asarray(modes, dtype=float).reshape(-1)
+            colors = np.full(f.size, "0.5")
+        fmin, fmax = float(np.min(frf.frequencies)), float(np.max(frf.frequencies))
+        inside = (f >= fmin) & (f <= fmax)
+        ax.vlines(
+            f[inside],
+            0.0,
+            1.0,
+            colors=[str(c) for c in colors[inside]],
+            lw=0.6,
+            linestyles=":",
+            alpha=0.8,
+            transform=ax.get_xaxis_transform(),
+        )
+        if isinstance(modes, Modes):
+            from matplotlib.lines import Line2D
+
+            handles, _ = ax.get_legend_handles_labels()
+            handles += [
+                Line2D([], [], color=PLATFORM_COLOR, lw=0.8, ls=":", label="platform mode"),
+                Line2D([], [], color=CABLE_COLOR, lw=0.8, ls=":", label="cable mode"),
+            ]
+            ax.legend(handles=handles, fontsize=8)
+    if ax.get_legend() is None:
+        ax.legend(fontsize=8)
+    unit = "m/N" if dof < 3 else "rad/(N m)"
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"|H_{name}{name}| [{unit}]")
+    ax.set_xlim(float(np.min(frf.frequencies)), float(np.max(frf.frequencies)))
+    ax.grid(True, which="both", alpha=0.25)
+    return ax
+
+
+# -- workspace maps -----------------------------------------------------------------------------
+
+
+def _lattice(poses: FloatArray) -> tuple[list[FloatArray], NDArray[np.intp]]:
+    """Unique coordinates along x, y, z of lattice poses and each pose's (ix, iy, iz)."""
+    axes_values: list[FloatArray] = []
+    idx = np.zeros((poses.shape[0], 3), dtype=np.intp)
+    for k in range(3):
+        vals, inv = np.unique(poses[:, k], return_inverse=True)
+        axes_values.append(vals)
+        idx[:, k] = inv.reshape(-1)
+    return axes_values, idx
+
+
+def _edges(v: FloatArray) -> FloatArray:
+    """Cell edges around cell centres ``v`` (unit-width cells for a single value)."""
+    if v.size == 1:
+        return np.array([v[0] - 0.5, v[0] + 0.5])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+
+
+def plot_workspace_slice(
+    sweep_result: Any,
+    quantity: str,
+    ax: Axes | None = None,
+    *,
+    axis: Literal["x", "y", "z"] = "z",
+    index: int = 0,
+    component: int | None = None,
+    cmap: str = "viridis",
+    vmin: float | None = None,
+    vmax: float | None = None,
+) -> Axes:
+    """Heatmap of a swept quantity on a slice of a grid of poses, with a colorbar.
+
+    The grid is recovered from the poses themselves (their distinct x, y and z values), so the
+    order in which the sweep visited them does not matter. Failed poses (NaN) show the grey
+    background.
+
+    Parameters
+    ----------
+    sweep_result : SweepResult
+        From :func:`cdpr_fast.workspace.sweep` over a grid (``poses`` (N, 6) and ``data``, a
+        mapping of quantity name to an (N, ...) array).
+    quantity : str
+        Name of a quantity in ``sweep_result.data`` (e.g. ``"first_frequency_dsm"`` [Hz],
+        ``"pose_error_catenary"`` [m]).
+    ax : matplotlib.axes.Axes, optional
+    axis : {"x", "y", "z"}, optional
+        Axis normal to the slice: ``"z"`` maps the (x, y) plane at one height.
+    index : int, optional
+        Which of the grid's distinct values along ``axis`` (negative counts from the end).
+    component : int, optional
+        Component of a quantity with more than one value per pose (e.g. a per-cable array).
+    cmap : str, optional
+        matplotlib colormap.
+    vmin, vmax : float, optional
+        Colour scale limits (default: the data's range).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Axes in m; the colorbar is labelled with the quantity and its unit.
+
+    Raises
+    ------
+    InvalidInputError
+        Unknown quantity, bad axis or index, a non-scalar quantity without ``component``, or
+        poses that are not a lattice (two poses on one grid node).
+    """
+    if axis not in ("x", "y", "z"):
+        raise _invalid("axis", f"expected 'x', 'y' or 'z', got {axis!r}")
+    data = sweep_result.data
+    if quantity not in data:
+        raise _invalid("quantity", f"{quantity!r} not in the sweep (have: {', '.join(data)})")
+    values = np.asarray(data[quantity], dtype=float)
+    poses = np.asarray(sweep_result.poses, dtype=float)
+    n = poses.shape[0]
+    if values.shape[:1] != (n,):
+        raise _invalid("quantity", f"{quantity!r} has shape {values.shape}, expected ({n}, ...)")
+    if values.ndim > 1:
+        if component is None:
+            raise _invalid(
+                "component", f"{quantity!r} has shape {values.shape}: choose a component"
+            )
+        values = values.reshape(n, -1)[:, component]
+    elif component is not None:
+        raise _invalid("component", f"{quantity!r} has one value per pose")
+    coords, idx = _lattice(poses)
+    shape = tuple(c.size for c in coords)
+    if np.unique(np.ravel_multi_index(idx.T, shape)).size != n:
+        raise _invalid("sweep_result", "the poses are not a grid (repeated positions)")
+    cube = np.full(shape, np.nan)
+    cube[idx[:, 0], idx[:, 1], idx[:, 2]] = values
+    k = "xyz".index(axis)
+    nk = shape[k]
+    if not isinstance(index, (int, np.integer)) or not -nk <= index < nk:
+        raise _invalid("index", f"expected an integer in [{-nk}, {nk - 1}] along {axis}")
+    sl = np.take(cube, int(index), axis=k)
+    h, v = [j for j in range(3) if j != k]
+    if ax is None:
+        ax = _new_axes()
+    ax.set_facecolor("0.85")
+    mesh = ax.pcolormesh(
+        _edges(coords[h]),
+        _edges(coords[v]),
+        np.ma.masked_invalid(sl.T),
+        cmap=cmap,
+        vmin=vmin,
+        vmax=vmax,
+        shading="flat",
+    )
+    unit = QUANTITY_UNITS.get(quantity)
+    label = f"{quantity} [{unit}]" if unit else quantity
+    ax.figure.colorbar(mesh, ax=ax, label=label)
+    ax.set_xlabel(f"{'xyz'[h]} [m]")
+    ax.set_ylabel(f"{'xyz'[v]} [m]")
+    ax.set_aspect("equal")
+    ax.set_title(f"{axis} = {coords[k][int(index)]:.4g} m", fontsize=9)
+    return ax

@@ -1,0 +1,255 @@
+"""The cdpr-fast subcommands modes, frf, workspace and report: each on each example robot (exit
+code 0, JSON parses, values equal the API's), one-line errors with exit code 2, warnings, and the
+progress bar."""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+from cdpr_fast import dynamics as D
+from cdpr_fast import statics as S
+from cdpr_fast._progress import ProgressBar
+from cdpr_fast.cli import MODE_METHODS, default_frf_band, default_workspace_box, main
+from cdpr_fast.robot import Robot
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+ROBOT_FILES = sorted(EXAMPLES.glob("*.toml"))
+R8 = str(EXAMPLES / "r8.toml")
+
+
+def run_json(args, capsys):
+    code = main([*args, "--json"])
+    out = capsys.readouterr()
+    assert code == 0, out.err
+    return json.loads(out.out), out.err
+
+
+def real_workspace():
+    """The workspace module (the real one: sweeps run in the Rust core)."""
+    from cdpr_fast import workspace as ws
+
+    return ws
+
+
+@pytest.mark.parametrize("path", ROBOT_FILES, ids=lambda p: p.stem)
+def test_modes_json_matches_the_api(path, capsys):
+    data, _ = run_json(["modes", str(path)], capsys)
+    robot = Robot.from_toml(path)
+    st = S.inverse_statics(robot, robot.home_pose)
+    assert list(data["methods"]) == list(MODE_METHODS)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for method in MODE_METHODS:
+            md = D.natural_frequencies(robot, st, method=method, n_modes=12)
+            got = data["methods"][method]
+            np.testing.assert_allclose(got["frequencies"], md.frequencies, rtol=1e-15)
+            assert len(got["labels"]) == md.frequencies.size
+            assert got["labels"][: len(md.labels)] == md.labels
+    assert len(data["methods"]["dsm"]["frequencies"]) == 12
+
+
+def test_modes_options_and_table(capsys):
+    data, _ = run_json(["modes", R8, "--fmax", "2.0"], capsys)
+    for md in data["methods"].values():
+        assert all(f <= 2.0 for f in md["frequencies"])
+    robot = Robot.from_toml(R8)
+    st = S.inverse_statics(robot, robot.home_pose)
+    n_below = D.natural_frequencies(robot, st, fmax=2.0).frequencies.size
+    assert len(data["methods"]["dsm"]["frequencies"]) == n_below
+    data, _ = run_json(["modes", R8, "--n-modes", "3"], capsys)
+    assert [len(m["frequencies"]) for m in data["methods"].values()] == [3, 3, 3, 3]
+    assert main(["modes", R8, "--n-modes", "90"]) == 0  # #83 is the first platform mode
+    out = capsys.readouterr().out
+    assert "spring-geom." in out and "DSM mode" in out and "first platform mode" in out
+
+
+@pytest.mark.parametrize("path", ROBOT_FILES, ids=lambda p: p.stem)
+def test_frf_json_matches_the_api(path, capsys):
+    args = ["frf", str(path), "--fmin", "0.2", "--fmax", "6", "--n", "300"]
+    data, _ = run_json(args, capsys)
+    robot = Robot.from_toml(path)
+    st = S.inverse_statics(robot, robot.home_pose)
+    f = np.linspace(0.2, 6.0, 300)
+    h = D.frequency_response(robot, st, f).receptance[:, 2, 2]
+    np.testing.assert_allclose(data["frequencies"], f, rtol=1e-14)
+    np.testing.assert_allclose(data["receptance"]["real"], h.real, rtol=1e-15)
+    np.testing.assert_allclose(data["receptance"]["imag"], h.imag, rtol=1e-15)
+    np.testing.assert_allclose(data["magnitude"], np.abs(h), rtol=1e-15)
+    mag = np.abs(h)
+    for fp in data["peak_frequencies"]:
+        i = int(np.argmin(np.abs(f - fp)))
+        assert mag[i] >= mag[i - 1] and mag[i] >= mag[i + 1]  # a local maximum
+    assert data["peak_frequencies"]  # every example has a resonance in 0.2-6 Hz
+
+
+def test_frf_default_band_dof_and_table(capsys):
+    data, err = run_json(["frf", R8, "--dof", "5", "--n", "500"], capsys)
+    robot = Robot.from_toml(R8)
+    st = S.inverse_statics(robot, robot.home_pose)
+    lo, hi = default_frf_band(robot, st)
+    assert data["frequencies"][0] == lo and data["frequencies"][-1] == pytest.approx(hi)
+    assert data["dof"] == 5 and err == ""  # the default band stays clear of axial modes
+    assert main(["frf", str(EXAMPLES / "camera4.toml"), "--fmax", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "Camera4" in out and "|H_zz|" in out and "frequency [Hz]" in out
+
+
+def test_frf_warning_is_one_line(capsys):
+    # A band reaching 36 % of FC8's first axial cable frequency: the DSM warns, the CLI prints
+    # the warning as one line and still succeeds.
+    assert main(["frf", str(EXAMPLES / "fc8.toml"), "--fmax", "20", "--n", "100"]) == 0
+    err = capsys.readouterr().err
+    assert err.startswith("cdpr-fast frf: warning:") and err.count("\n") == 1
+    assert "axial" in err
+
+
+def _workspace_checks(path, data, ws):
+    robot = Robot.from_toml(path)
+    bx, by = default_workspace_box(robot)
+    poses = ws.grid(robot, x=(*bx, 3), y=(*by, 3), z=float(robot.home_pose.position[2]))
+    res = ws.sweep(robot, poses, progress=False)
+    np.testing.assert_allclose(data["poses"], np.asarray(res.poses))
+    np.testing.assert_array_equal(data["status"], res.status)
+    assert data["n_poses"] == 9
+    for name, values in res.data.items():
+        got = np.array(data["data"][name], dtype=float)  # JSON null -> NaN
+        np.testing.assert_allclose(got, np.asarray(values, dtype=float), rtol=1e-15)
+        v = np.asarray(values, dtype=float)
+        if v.ndim == 1 and np.isfinite(v).any():
+            assert data["summary"][name]["max"] == pytest.approx(np.nanmax(v), rel=1e-15)
+
+
+@pytest.mark.parametrize("path", ROBOT_FILES, ids=lambda p: p.stem)
+def test_workspace_json_matches_the_api(path, capsys):
+    ws = real_workspace()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        data, _ = run_json(["workspace", str(path), "--n", "3"], capsys)
+        _workspace_checks(path, data, ws)
+
+
+def test_workspace_grid_options_and_table(capsys):
+    args = ["workspace", R8, "--x", "-0.4", "0.4", "3", "--y", "0.1", "--z", "0.8", "1.2", "2"]
+    data, _ = run_json([*args, "--load", "2"], capsys)
+    poses = np.array(data["poses"])
+    assert poses.shape == (6, 6)
+    assert set(poses[:, 0]) == {-0.4, 0.0, 0.4} and set(poses[:, 1]) == {0.1}
+    assert set(poses[:, 2]) == {0.8, 1.2}
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "R8: workspace sweep of 6 poses" in out and "first_frequency_dsm" in out
+
+
+@pytest.mark.parametrize("path", ROBOT_FILES, ids=lambda p: p.stem)
+def test_report_on_each_robot(path, tmp_path, capsys):
+    out_dir = tmp_path / path.stem
+    data, _ = run_json(
+        ["report", str(path), "--out", str(out_dir), "--workspace-shape", "3", "2"], capsys
+    )
+    index = Path(data["index"])
+    assert index == out_dir / "index.html" and index.is_file()
+    assert {"index.html", "report.json", "robot.png", "frf.png"} <= set(data["files"])
+    assert "workspace_frequency.png" in data["files"]
+    saved = json.loads((out_dir / "report.json").read_text())
+    robot = Robot.from_toml(path)
+    st = S.inverse_statics(robot, robot.home_pose)
+    np.testing.assert_allclose(
+        saved["statics"]["catenary"]["unstrained_lengths"], st.unstrained_lengths, rtol=1e-15
+    )
+
+
+def test_report_text_and_no_workspace(tmp_path, capsys):
+    args = ["report", str(EXAMPLES / "camera4.toml"), "--out", str(tmp_path), "--no-workspace"]
+    assert main([*args, "--loads", "1", "3", "--n-modes", "5"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("Camera4: wrote") and (tmp_path / "index.html").is_file()
+    assert not list(tmp_path.glob("workspace*.png"))
+
+
+BAD_POSE_INFEASIBLE = ["--pose", "0", "0", "1", "0", "0", "0.1"]
+
+
+@pytest.mark.parametrize("command", ["modes", "frf", "workspace", "report"])
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["missing.toml"], "not found"),
+        ([R8, "--pose", "1", "2"], "--pose"),
+        ([R8, "--pose", "nan", "0", "1"], "position"),
+    ],
+)
+def test_errors_are_one_line_and_exit_code_2(command, args, needle, tmp_path, capsys):
+    extra = ["--out", str(tmp_path)] if command == "report" else []
+    assert main([command, *args, *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"cdpr-fast {command}: error:")
+    assert needle in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["modes", R8, *BAD_POSE_INFEASIBLE], "infeasible"),
+        (["frf", R8, *BAD_POSE_INFEASIBLE], "infeasible"),
+        (["modes", R8, "--n-modes", "0"], "n_modes"),
+        (["modes", R8, "--fmax", "-1"], "fmax"),
+        (["frf", R8, "--dof", "6"], "--dof"),
+        (["frf", str(EXAMPLES / "camera4.toml"), "--dof", "3"], "--dof"),
+        (["frf", R8, "--fmin", "5", "--fmax", "2"], "fmin"),
+        (["frf", R8, "--n", "2"], "--n"),
+        (["workspace", R8, "--x", "1", "2"], "--x"),
+        (["workspace", R8, "--load", "1", "2"], "--load"),
+        (["report", R8, "--out", "OUT", "--loads", "-1"], "loads"),
+    ],
+)
+def test_bad_options_are_one_line_and_exit_code_2(args, needle, tmp_path, capsys):
+    args = [str(tmp_path / "o") if a == "OUT" else a for a in args]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert needle in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(
+    "args", [["frf", R8, "--pose", "x"], ["modes", R8, "--n-modes"], ["report", R8]]
+)
+def test_argument_errors_are_one_line(args, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(args)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "error:" in err
+
+
+def test_progress_bar_only_when_enabled():
+    quiet = io.StringIO()  # not a terminal
+    with ProgressBar(3, "job", stream=quiet) as bar:
+        bar.update(1)
+        bar.update(2, "done")
+    assert quiet.getvalue() == ""
+    loud = io.StringIO()
+    with ProgressBar(4, "job", stream=loud, enabled=True) as bar:
+        bar.update(2, "half")
+    text = loud.getvalue()
+    assert text.startswith("\rjob [") and "2/4" in text and "half" in text
+    assert text.endswith("\n")
+
+
+def test_console_script_runs_a_new_subcommand():
+    out = subprocess.run(
+        [sys.executable, "-m", "cdpr_fast", "modes", str(EXAMPLES / "camera4.toml")],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert "sag-static" in out.stdout and out.stderr == ""
