@@ -30,8 +30,24 @@ forward_statics
     ``System.solveEquilibrium`` on a Body/Point/Line model of the robot (the model of
     tests/test_statics_moorpy.py) on the first ``--n-moorpy`` cases.
 
-Later sections (DSM frequency search vs NumPy) register themselves the same way with
-``@section("name")``; a section returns one table or a list of tables.
+dsm
+    Dynamics of CoGiRo at its home pose (physics.md §4-5): ``dynamics.natural_frequencies``
+    (first 20 modes, rtol 1e-10; warm with the DSM model cached on the statics result, cold on a
+    fresh one), the same Wittrick-Williams bisection written here driving the Rust
+    ``core.counts``, and a plain NumPy implementation of the whole search (:class:`NumpyDsm`:
+    chord-frame parameters, clamped cable DSMs, robot assembly, ``eigvalsh`` Sturm count, J0
+    counts); per frequency over 1e4 frequencies (0.1-20 Hz): ``core.undamped``,
+    ``core.counts``, ``frequency_response`` and the NumPy DSM and counts. At least 15 timed runs
+    each; the notes also give the best run, which other work on the machine skews least.
+sweep
+    ``workspace.sweep`` of R8 on a 20x20x10 grid: all quantities (parallel and
+    ``parallel=False``, with a bit-for-bit comparison of every result array), then statics
+    alone and statics with each further quantity, for the per-pose cost of each; statics on the
+    feasible and the infeasible poses apart. At most 3 timed rounds, each running every case
+    once (interleaved, so that other work on the machine skews all cases alike).
+
+Every section is registered with ``@section("name")``; it returns one table or a list of
+tables.
 """
 
 from __future__ import annotations
@@ -161,7 +177,9 @@ def _gc_off() -> Iterator[None]:
             gc.enable()
 
 
-def median_time(func: Callable[[], T], repeats: int) -> tuple[float, T]:
+def median_time(
+    func: Callable[[], T], repeats: int, *, times: list[float] | None = None
+) -> tuple[float, T]:
     """Median wall time of ``func()`` over ``repeats`` runs after one warm-up run.
 
     Parameters
@@ -170,6 +188,8 @@ def median_time(func: Callable[[], T], repeats: int) -> tuple[float, T]:
         The work to time, without arguments.
     repeats : int
         Number of timed runs (>= 1).
+    times : list of float, optional
+        Receives the time of every timed run [s] (e.g. for the best of them).
 
     Returns
     -------
@@ -179,13 +199,14 @@ def median_time(func: Callable[[], T], repeats: int) -> tuple[float, T]:
         The return value of the warm-up run.
     """
     result = func()
-    times = []
+    runs: list[float] = [] if times is None else times
+    start = len(runs)
     with _gc_off():
         for _ in range(repeats):
             t0 = time.perf_counter()
             func()
-            times.append(time.perf_counter() - t0)
-    return statistics.median(times), result
+            runs.append(time.perf_counter() - t0)
+    return statistics.median(runs[start:]), result
 
 
 def _fmt(value: float | None, spec: str) -> str:
@@ -1211,6 +1232,558 @@ def bench_forward_statics(cfg: Config) -> SectionResult:
         + f"; MoorPy (model built and solved per case) on the first {n_sub} cases, "
         f"median of {slow_repeats} runs",
         "max rel diff = max over cases and cables of |tau_B - tau_B,cdpr| / tau_B,cdpr",
+    ]
+    return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
+
+
+# --------------------------------------------------------------------------------------------
+# Dynamics: the robot DSM and its Wittrick–Williams search written directly in NumPy
+# --------------------------------------------------------------------------------------------
+
+DSM_STATIC_OMEGA_BAR = 1e-6
+"""Below this ``|ω̄|`` the cable DSM takes its static form (physics.md §4.3)."""
+
+DSM_MODES = 20
+DSM_RTOL = 1e-10
+DSM_FRF_HZ = (0.1, 20.0, 10_000)
+"""``np.linspace`` arguments of the FRF band and of the per-frequency DSM timings [Hz]."""
+
+DSM_MIN_REPEATS = 15
+"""The dsm section's calls take milliseconds: at least this many timed runs each."""
+
+WW_MAX_HALVINGS = 200
+
+
+def _skew(v: FloatArray) -> FloatArray:
+    """``[v]×`` of vectors ``(..., 3)``, shape ``(..., 3, 3)``."""
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    o = np.zeros_like(x)
+    rows = [np.stack(r, axis=-1) for r in ((o, -z, y), (z, o, -x), (-y, x, o))]
+    return np.stack(rows, axis=-2)
+
+
+def _rotation_matrix(phi: FloatArray) -> FloatArray:
+    """Rotation matrix of a rotation vector (Rodrigues)."""
+    angle = float(np.linalg.norm(phi))
+    if angle < 1e-12:
+        return np.eye(3) + _skew(phi)
+    k = _skew(phi / angle)
+    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
+
+
+class NumpyDsm:
+    """Robot dynamic stiffness of physics.md §4.3–5.2, written directly in NumPy.
+
+    For the benchmark only (the package computes this in Rust): the per-cable chord-frame
+    parameters of §4.1 from a catenary statics result (``T = e_c · (F_B − (w L0 / 2) e_z)``
+    with ``F_B = −statics.forces[i]``), the undamped 3×3 clamped DSM of §4.3 (static form for
+    ``|ω̄| < 1e-6``), the robot DSM ``Σ Gᵢᵀ R_c K_B R_cᵀ Gᵢ + K_geo − ω² M_p`` of §5.1 with
+    ``K_geo = −Σ [fᵢ]×[rᵢ]× − [f_g]×[c]×`` (forces on the platform, weight at the COM lever
+    ``c = R c_p``) and ``M_p`` about the reference point, the Sturm count as the number of
+    negative eigenvalues (``np.linalg.eigvalsh``) and the cable counts ``J0`` of §5.2.
+    Everything is vectorised over frequencies and cables. A rigid (6 DOF) platform; an external
+    wrench of the statics result is taken at the reference point (no geometric term).
+
+    Parameters
+    ----------
+    robot : cdpr_fast.robot.Robot
+    statics : cdpr_fast.statics.StaticsResult
+        A catenary statics solution of ``robot``.
+    """
+
+    def __init__(self, robot: Any, statics: Any) -> None:
+        if robot.dof != 6:
+            raise ValueError("NumpyDsm handles rigid (6 DOF) platforms only")
+        rot = _rotation_matrix(np.asarray(statics.pose.rotation, dtype=float))
+        lever = np.asarray(robot.attachments, dtype=float) @ rot.T
+        chord = np.asarray(statics.pose.position, dtype=float) + lever
+        chord = chord - np.asarray(robot.exit_points, dtype=float)
+        length = np.linalg.norm(chord, axis=1)
+        e_c = chord / length[:, None]
+        e_z = np.array([0.0, 0.0, 1.0])
+        normal = e_z - e_c[:, 2:3] * e_c  # upward normal in the vertical plane
+        vertical = np.linalg.norm(normal, axis=1) < 1e-12  # any normal will do (q = 0)
+        normal[vertical] = np.array([1.0, 0.0, 0.0]) - e_c[vertical, :1] * e_c[vertical]
+        e_n = normal / np.linalg.norm(normal, axis=1)[:, None]
+        e_v = np.cross(e_c, e_n)
+        w = np.asarray(robot.weight_per_length, dtype=float)
+        l0 = np.asarray(statics.unstrained_lengths, dtype=float)
+        ea = np.asarray(robot.axial_stiffness, dtype=float)
+        f_b = -np.asarray(statics.forces, dtype=float)
+        tension = np.einsum("ij,ij->i", e_c, f_b - (0.5 * w * l0)[:, None] * e_z)
+        q = w * np.hypot(e_c[:, 0], e_c[:, 1])
+        sag = q * length**2 / (8.0 * tension)
+        self.effective_length = length * (1.0 + 8.0 * (sag / length) ** 2)
+        self.ql_over_t = q * length / tension
+        self.lambda2 = self.ql_over_t**2 * ea * length / (tension * self.effective_length)
+        self.tension = tension
+        self.chord = length
+        self.ea_over_le = ea / self.effective_length
+        self.t_over_l = tension / length
+        self.wbar_per_omega = length * np.sqrt(np.asarray(robot.linear_density) / tension)
+        frame = np.stack([e_c, e_n, e_v], axis=-1)  # R_c, columns e_c, e_n, e_v
+        g = np.zeros((robot.m, 3, 6))
+        g[:, :, :3] = np.eye(3)
+        g[:, :, 3:] = -_skew(lever)
+        self.chord_g = np.swapaxes(frame, 1, 2) @ g  # R_cᵀ Gᵢ, (m, 3, 6)
+        self.chord_g_t = np.swapaxes(self.chord_g, 1, 2).copy()
+        mass = float(robot.platform.mass + statics.added_mass)
+        com = rot @ np.asarray(robot.platform.center_of_mass, dtype=float)
+        f_g = np.array([0.0, 0.0, -mass * float(robot.gravity)])
+        forces = np.asarray(statics.forces, dtype=float)
+        self.k_geo = np.zeros((6, 6))
+        self.k_geo[3:, 3:] = -np.einsum("iab,ibc->ac", _skew(forces), _skew(lever))
+        self.k_geo[3:, 3:] -= _skew(f_g) @ _skew(com)
+        c_x = _skew(com)
+        i_g = rot @ np.asarray(robot.platform.inertia, dtype=float) @ rot.T
+        self.mass = np.block(
+            [[mass * np.eye(3), -mass * c_x], [mass * c_x, i_g - mass * c_x @ c_x]]
+        )
+
+    def omega_bar(self, omega: FloatArray) -> FloatArray:
+        """``ω̄ = ω l √(m/T)`` per frequency and cable, ``(n, m)``."""
+        return np.asarray(omega, dtype=float)[:, None] * self.wbar_per_omega
+
+    def cable_blocks(self, omega: FloatArray) -> FloatArray:
+        """Clamped cable DSMs ``K_B`` in the chord frame ``(e_c, e_n, e_v)``, ``(n, m, 3, 3)``."""
+        wb = self.omega_bar(omega)
+        lam2 = self.lambda2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s, c = np.sin(0.5 * wb), np.cos(0.5 * wb)
+            delta_s = wb**3 * c + lam2 * (2.0 * s - wb * c)
+            k_a = self.ea_over_le * wb**3 * c / delta_s
+            k_ap = self.ea_over_le * self.ql_over_t * wb**2 * (wb * c - 2.0 * s) / (2.0 * delta_s)
+            num = wb**3 * np.cos(wb) + lam2 * ((1.0 + 0.25 * wb**2) * np.sin(wb) - wb)
+            k_ww = self.t_over_l * wb * num / (2.0 * s * delta_s)
+            k_vv = self.t_over_l * wb / np.tan(wb)
+        static = np.abs(wb) < DSM_STATIC_OMEGA_BAR
+        kb = np.zeros((*wb.shape, 3, 3))
+        kb[..., 0, 0] = np.where(static, self.ea_over_le / (1.0 + lam2 / 12.0), k_a)
+        kb[..., 0, 1] = kb[..., 1, 0] = np.where(static, 0.0, k_ap)
+        kb[..., 1, 1] = np.where(static, self.t_over_l, k_ww)
+        kb[..., 2, 2] = np.where(static, self.t_over_l, k_vv)
+        return kb
+
+    def undamped(self, omega: FloatArray) -> FloatArray:
+        """Undamped robot DSM ``K_R(ω)``, ``(n, 6, 6)``."""
+        omega = np.asarray(omega, dtype=float)
+        cables = (self.chord_g_t @ self.cable_blocks(omega) @ self.chord_g).sum(axis=1)
+        return cables + self.k_geo - (omega**2)[:, None, None] * self.mass
+
+    def sturm(self, omega: FloatArray) -> npt.NDArray[np.int64]:
+        """Negative eigenvalues of the symmetrised ``K_R(ω)``, ``(n,)``."""
+        k = self.undamped(omega)
+        lam = np.linalg.eigvalsh(0.5 * (k + np.swapaxes(k, 1, 2)))
+        return np.count_nonzero(lam < 0.0, axis=1)
+
+    def j0(self, omega: FloatArray) -> npt.NDArray[np.int64]:
+        """``Σᵢ J0ᵢ(ω)``: clamped-cable natural frequencies below ω (physics.md §5.2), ``(n,)``."""
+        wb = self.omega_bar(omega)
+        beta = 0.5 * wb
+        n0 = np.floor((beta + 0.5 * np.pi) / np.pi)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.tan(beta) - beta + 4.0 * beta**3 / self.lambda2
+        sym = np.where(self.lambda2 == 0.0, n0, n0 - 1.0 + (f > 0.0))
+        sym = np.where(beta <= 0.5 * np.pi, 0.0, sym)
+        total = np.floor(wb / (2.0 * np.pi)) + np.floor(wb / np.pi) + sym
+        return total.sum(axis=1).astype(np.int64)
+
+    def counts(self, omega: FloatArray) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+        """Wittrick–Williams parts ``(Σ J0ᵢ, s{K_R})`` at each ω."""
+        return self.j0(omega), self.sturm(omega)
+
+    def natural_frequencies(self, n_modes: int, rtol: float) -> FloatArray:
+        """The first ``n_modes`` natural frequencies [Hz] by Wittrick–Williams bisection."""
+        omega = wittrick_williams(
+            lambda w: np.add(*self.counts(w)),
+            self.undamped(np.zeros(1))[0],
+            self.mass,
+            n_modes,
+            rtol,
+        )
+        return omega / (2.0 * np.pi)
+
+
+def wittrick_williams(
+    count: Callable[[FloatArray], npt.NDArray[np.int64]],
+    k_static: FloatArray,
+    mass: FloatArray,
+    n_modes: int,
+    rtol: float,
+) -> FloatArray:
+    """The first ``n_modes`` natural circular frequencies by Wittrick–Williams bisection.
+
+    The bracket's top starts at the largest frequency of the static stiffness with the
+    platform mass and doubles until ``J(ω_top) >= n_modes``; a grid of ``max(64, 8 n) + 1``
+    frequencies over ``[0, ω_top]`` brackets every mode, and all brackets are then halved
+    together (one batched count per halving) until ``hi − lo <= rtol · hi``.
+
+    Parameters
+    ----------
+    count : callable
+        ``J(ω)`` at an array of circular frequencies.
+    k_static : numpy.ndarray, shape (dof, dof)
+        ``K_R(0)``.
+    mass : numpy.ndarray, shape (dof, dof)
+        ``M_p``.
+    n_modes : int
+    rtol : float
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_modes,)
+        Bracket midpoints [rad/s].
+    """
+    if int(count(np.zeros(1))[0]) != 0:
+        raise RuntimeError("unstable equilibrium: J(0) != 0")
+    inv_chol = np.linalg.inv(np.linalg.cholesky(mass))
+    lam = np.linalg.eigvalsh(inv_chol @ (0.5 * (k_static + k_static.T)) @ inv_chol.T)
+    w_top = math.sqrt(max(float(lam.max()), 1e-12))
+    for _ in range(WW_MAX_HALVINGS):
+        if int(count(np.array([w_top]))[0]) >= n_modes:
+            break
+        w_top *= 2.0
+    grid = np.linspace(0.0, w_top, max(64, 8 * n_modes) + 1)
+    on_grid = np.maximum.accumulate(count(grid))
+    ks = np.arange(1, n_modes + 1)
+    upper = np.searchsorted(on_grid, ks, side="left")
+    lo, hi = grid[upper - 1], grid[upper]
+    for _ in range(WW_MAX_HALVINGS):
+        active = np.flatnonzero(hi - lo > rtol * hi)
+        if active.size == 0:
+            break
+        mid = 0.5 * (lo[active] + hi[active])
+        above = count(mid) >= ks[active]
+        hi[active[above]] = mid[above]
+        lo[active[~above]] = mid[~above]
+    return 0.5 * (lo + hi)
+
+
+def _load_average() -> str:
+    """``"1.23, 1.10, 0.98"``: the 1, 5 and 15 min load averages (other work skews timings)."""
+    return ", ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def _matrix_rel_diffs(k: FloatArray, k_ref: FloatArray) -> FloatArray:
+    """``max|K_n − K_ref,n| / max|K_ref,n|`` per matrix (NaN where not finite)."""
+    scale = np.max(np.abs(k_ref), axis=(1, 2))
+    err = np.max(np.abs(k - k_ref), axis=(1, 2)) / scale
+    return np.where(np.isfinite(err), err, np.nan)
+
+
+@section("dsm")
+def bench_dsm(cfg: Config) -> list[SectionResult]:
+    """CoGiRo natural frequencies, robot DSM per frequency and FRF: cdpr_fast vs NumPy."""
+    title_nf = (
+        f"Natural frequencies, DSM Wittrick-Williams (CoGiRo home pose, first {DSM_MODES}, "
+        f"rtol {DSM_RTOL:g})"
+    )
+    lo_hz, hi_hz, n_freq = DSM_FRF_HZ
+    title_pf = f"Robot DSM per frequency (CoGiRo, {n_freq:g} frequencies {lo_hz:g}-{hi_hz:g} Hz)"
+    base_nf = "cdpr_fast natural_frequencies, warm (DSM cached)"
+    base_pf = "cdpr_fast core.undamped"
+    robot, why = _load_robot("cogiro")
+    if robot is None:
+        return [
+            SectionResult(
+                title=t, rows=[Row(method=b, solves=0, seconds=None, note=why)], baseline=b
+            )
+            for t, b in ((title_nf, base_nf), (title_pf, base_pf))
+        ]
+    from cdpr_fast import dynamics, statics
+
+    repeats = max(cfg.repeats, DSM_MIN_REPEATS)
+    st = statics.inverse_statics(robot, robot.home_pose)
+    best: dict[str, float] = {}
+
+    def timed(key: str, func: Callable[[], T]) -> tuple[float, T]:
+        runs: list[float] = []
+        seconds, result = median_time(func, repeats, times=runs)
+        best[key] = min(runs)
+        return seconds, result
+
+    def nf(s: Any) -> Any:
+        return dynamics.natural_frequencies(robot, s, n_modes=DSM_MODES, rtol=DSM_RTOL)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        # Cold: a fresh statics result each run (its DSM model is built inside the timed call).
+        cold = []
+        for _ in range(repeats):
+            fresh = statics.inverse_statics(robot, robot.home_pose)
+            t0 = time.perf_counter()
+            nf(fresh)
+            cold.append(time.perf_counter() - t0)
+        t_warm, modes = timed("warm", lambda: nf(st))
+        f_ref = np.asarray(modes.frequencies)
+        core = dynamics.dsm_core(robot, st)
+
+        def rust_loop() -> FloatArray:
+            dof = robot.dof
+            return wittrick_williams(
+                lambda w: np.add(*core.counts(np.ascontiguousarray(w))),
+                core.undamped(np.zeros(1)).reshape(dof, dof),
+                core.mass_matrix().reshape(dof, dof),
+                DSM_MODES,
+                DSM_RTOL,
+            )
+
+        t_rloop, w_rloop = timed("rloop", rust_loop)
+        t_np, f_np = timed(
+            "numpy", lambda: NumpyDsm(robot, st).natural_frequencies(DSM_MODES, DSM_RTOL)
+        )
+
+    def rel(f: FloatArray) -> float:
+        return float(np.max(np.abs(f - f_ref) / f_ref))
+
+    f_rloop = w_rloop / (2.0 * np.pi)
+    ref = NumpyDsm(robot, st)
+    counter = {"calls": 0, "omegas": 0}
+
+    def counting(w: FloatArray) -> npt.NDArray[np.int64]:
+        counter["calls"] += 1
+        counter["omegas"] += w.size
+        return np.add(*ref.counts(w))
+
+    wittrick_williams(counting, ref.undamped(np.zeros(1))[0], ref.mass, DSM_MODES, DSM_RTOL)
+    rows_nf = [
+        Row(method=base_nf, solves=1, seconds=t_warm, note="incl. mode shapes and labels"),
+        Row(
+            method="cdpr_fast natural_frequencies, cold (fresh statics)",
+            solves=1,
+            seconds=statistics.median(cold),
+            note="builds the Rust DSM model",
+        ),
+        Row(
+            method="this script's W-W loop on cdpr_fast core.counts",
+            solves=1,
+            seconds=t_rloop,
+            max_rel_diff=rel(f_rloop),
+            note="same search as the NumPy row, no mode shapes",
+        ),
+        Row(
+            method="NumPy DSM + W-W loop (this script)",
+            solves=1,
+            seconds=t_np,
+            max_rel_diff=rel(f_np),
+            note="incl. building the cable parameters",
+        ),
+    ]
+    mass_diff = float(np.max(np.abs(ref.mass - dynamics.mass_matrix(robot, st))))
+    params = core.cable_parameters()
+    par_diff = max(
+        float(np.max(np.abs(ref.lambda2 / params["lambda2"] - 1.0))),
+        float(np.max(np.abs(ref.tension / params["tension"] - 1.0))),
+        float(np.max(np.abs(ref.effective_length / params["effective_length"] - 1.0))),
+    )
+    labels = [lab[0] for lab in modes.labels]
+    listing = ", ".join(f"{f:.4f}{lab}" for f, lab in zip(f_ref, labels, strict=True))
+    notes_nf = [
+        f"warm {1e3 * t_warm:.2f} ms (best {1e3 * best['warm']:.2f}), cold "
+        f"{1e3 * statistics.median(cold):.2f} ms (best {1e3 * min(cold):.2f}) (target <= 10 ms); "
+        f"median of {repeats} runs; load average {_load_average()}",
+        f"best runs: W-W loop on Rust counts {1e3 * best['rloop']:.2f} ms, NumPy "
+        f"{1e3 * best['numpy']:.2f} ms; ratio of the best NumPy / cdpr_fast warm "
+        f"{best['numpy'] / best['warm']:.1f}x",
+        f"ratio NumPy / cdpr_fast natural_frequencies = {t_np / t_warm:.1f}x (warm), "
+        f"{t_np / statistics.median(cold):.1f}x (cold); NumPy / the same loop on Rust counts = "
+        f"{t_np / t_rloop:.1f}x",
+        f"the W-W loop makes {counter['calls']} batched counts at {counter['omegas']} "
+        f"frequencies in all",
+        f"max rel diff = max over the {DSM_MODES} modes of |f - f_cdpr| / f_cdpr; NumPy vs "
+        f"cdpr_fast: M_p max abs diff {mass_diff:.1e}, cable T / L_e / lambda^2 max rel diff "
+        f"{par_diff:.1e}",
+        f"frequencies [Hz] (c = cable, p = platform): {listing}",
+    ]
+
+    # Per-frequency evaluations over the FRF band.
+    freqs = np.linspace(lo_hz, hi_hz, n_freq)
+    omegas = 2.0 * np.pi * freqs
+    t_und, k_rust = timed("und", lambda: core.undamped(omegas))
+    t_und1, _ = timed("und1", lambda: core.undamped(omegas, parallel=False))
+    t_cnt, (j0_r, s_r) = timed("cnt", lambda: core.counts(omegas))
+    t_cnt1, _ = timed("cnt1", lambda: core.counts(omegas, parallel=False))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        t_frf, _ = timed("frf", lambda: dynamics.frequency_response(robot, st, freqs))
+    t_np_und, k_np = timed("np_und", lambda: ref.undamped(omegas))
+    t_np_cnt, (j0_n, s_n) = timed("np_cnt", lambda: ref.counts(omegas))
+    k_rust = np.asarray(k_rust).reshape(n_freq, robot.dof, robot.dof)
+    j_rust, j_np = j0_r + s_r, j0_n + s_n
+    k_diff = _matrix_rel_diffs(k_np, k_rust)
+    worst = int(np.nanargmax(k_diff))
+    wb_worst = ref.omega_bar(omegas[worst : worst + 1])[0]
+    pole_gap = float(np.min(np.abs(wb_worst - np.pi * np.round(wb_worst / np.pi))))
+    mismatch = int(np.count_nonzero(j_rust != j_np))
+    rows_pf = [
+        Row(method=base_pf, solves=n_freq, seconds=t_und),
+        Row(method="cdpr_fast core.undamped, parallel=False", solves=n_freq, seconds=t_und1),
+        Row(
+            method="cdpr_fast core.counts (J0 + Sturm)",
+            solves=n_freq,
+            seconds=t_cnt,
+            note=f"J ranges {int(j_rust.min())}-{int(j_rust.max())}",
+        ),
+        Row(method="cdpr_fast core.counts, parallel=False", solves=n_freq, seconds=t_cnt1),
+        Row(
+            method="cdpr_fast frequency_response (FRF, damping 0.01)",
+            solves=n_freq,
+            seconds=t_frf,
+            note="receptance K_R^-1 and accelerance",
+        ),
+        Row(
+            method="NumPy undamped K_R (this script)",
+            solves=n_freq,
+            seconds=t_np_und,
+            max_rel_diff=float(np.nanmax(k_diff)),
+            note=f"median rel diff {np.nanmedian(k_diff):.1e}",
+        ),
+        Row(
+            method="NumPy counts, eigvalsh (this script)",
+            solves=n_freq,
+            seconds=t_np_cnt,
+            failures=mismatch,
+            note="failed = frequencies where J differs from cdpr_fast's",
+        ),
+    ]
+    notes_pf = [
+        f"core.undamped {1e6 * t_und / n_freq:.2f} µs per frequency (best "
+        f"{1e6 * best['und'] / n_freq:.2f}; target <= 2 µs); FRF {1e3 * t_frf:.1f} ms (best "
+        f"{1e3 * best['frf']:.1f}) for {n_freq:g} frequencies (target <= 50 ms); median of "
+        f"{repeats} runs, {os.cpu_count()} logical CPUs, load average {_load_average()}",
+        "max rel diff = max over frequencies of max|K - K_cdpr| / max|K_cdpr| (entries of one "
+        f"frequency); the largest at {freqs[worst]:.4f} Hz, where a cable's omega_bar is "
+        f"{pole_gap:.1e} from a clamped pole n pi (relative conditioning ~ 1/distance)",
+        f"ratio NumPy / cdpr_fast: undamped K_R {t_np_und / t_und:.1f}x, counts "
+        f"{t_np_cnt / t_cnt:.1f}x (best runs {best['np_und'] / best['und']:.1f}x, "
+        f"{best['np_cnt'] / best['cnt']:.1f}x)",
+    ]
+    return [
+        SectionResult(title=title_nf, rows=rows_nf, baseline=base_nf, notes=notes_nf),
+        SectionResult(title=title_pf, rows=rows_pf, baseline=base_pf, notes=notes_pf),
+    ]
+
+
+# --------------------------------------------------------------------------------------------
+# Workspace sweep
+# --------------------------------------------------------------------------------------------
+
+SWEEP_GRID = {"x": (-1.5, 1.5, 20), "y": (-1.5, 1.5, 20), "z": (0.4, 2.2, 10)}
+"""The R8 grid of the sweep section (issue 5: 20×20×10)."""
+
+SWEEP_MAX_REPEATS = 3
+
+
+@section("sweep")
+def bench_sweep(cfg: Config) -> SectionResult:
+    """R8 workspace sweep on a 20×20×10 grid: total time and the per-pose cost of each quantity."""
+    shape = "x".join(str(v[2]) for v in SWEEP_GRID.values())
+    title = f"Workspace sweep (R8, {shape} grid)"
+    base = "sweep, all quantities"
+    robot, why = _load_robot("r8")
+    if robot is None:
+        return SectionResult(
+            title=title, rows=[Row(method=base, solves=0, seconds=None, note=why)], baseline=base
+        )
+    from cdpr_fast import workspace
+
+    grid = workspace.grid(robot, **SWEEP_GRID)  # type: ignore[arg-type]
+    n = len(grid)
+    repeats = max(1, min(cfg.repeats, SWEEP_MAX_REPEATS))
+
+    def sweep(poses: Any, **kwargs: Any) -> Any:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the failed poses are counted from the statuses
+            return workspace.sweep(robot, poses, progress=False, **kwargs)
+
+    res = sweep(grid)
+    ok = np.asarray(res.success)
+    n_ok = int(ok.sum())
+    poses = np.asarray(grid)
+    increments = {
+        "statics": ("statics",),
+        "+ stiffness": ("statics", "stiffness"),
+        "+ pose error": ("statics", "pose_error"),
+        "+ frequency": ("statics", "frequency"),
+        "+ stiffness + frequency": ("statics", "stiffness", "frequency"),
+    }
+    runs: dict[str, tuple[Any, dict[str, Any]]] = {
+        "all": (grid, {}),
+        "sequential": (grid, {"parallel": False}),
+        **{k: (grid, {"quantities": q}) for k, q in increments.items()},
+    }
+    if 0 < n_ok < n:
+        runs["feasible"] = (poses[ok], {"quantities": ("statics",)})
+        runs["infeasible"] = (poses[~ok], {"quantities": ("statics",)})
+    # Interleaved (one run of every case per round, after a warm-up round) so that other work
+    # on the machine skews every case alike; the median over the rounds of each case.
+    results = {k: sweep(p, **kw) for k, (p, kw) in runs.items()}
+    timings: dict[str, list[float]] = {k: [] for k in runs}
+    with _gc_off():
+        for _ in range(repeats):
+            for k, (p, kw) in runs.items():
+                t0 = time.perf_counter()
+                sweep(p, **kw)
+                timings[k].append(time.perf_counter() - t0)
+    times = {k: statistics.median(v) for k, v in timings.items()}
+    t_all, t_seq = times["all"], times["sequential"]
+    t_feasible, t_infeasible = times.get("feasible"), times.get("infeasible")
+    res_seq = results["sequential"]
+    wall, cpu = time.perf_counter(), time.process_time()
+    sweep(grid)
+    busy = (time.process_time() - cpu) / (time.perf_counter() - wall)
+    identical = bool(np.array_equal(res.status, res_seq.status)) and all(
+        np.array_equal(res.data[k], res_seq.data[k], equal_nan=True) for k in res.data
+    )
+    rows = [
+        Row(method=base, solves=n, seconds=t_all, failures=n - n_ok),
+        Row(
+            method="sweep, all quantities, parallel=False",
+            solves=n,
+            seconds=t_seq,
+            failures=n - n_ok,
+            note=f"bit-identical to parallel: {identical}",
+        ),
+    ]
+    for label, q in increments.items():
+        rows.append(
+            Row(
+                method=f"sweep quantities={q}".replace("'", ""),
+                solves=n,
+                seconds=times[label],
+                failures=n - n_ok,
+            )
+        )
+    rows += [
+        Row(method="sweep statics, feasible poses only", solves=n_ok, seconds=t_feasible),
+        Row(
+            method="sweep statics, infeasible poses only",
+            solves=n - n_ok,
+            seconds=t_infeasible,
+            failures=n - n_ok,
+        ),
+    ]
+
+    def per_pose(label: str) -> str:
+        dt = times[label] - times["statics"]
+        return f"{label} {1e6 * dt / n:.0f} µs/pose ({1e6 * dt / max(n_ok, 1):.0f} per feasible)"
+
+    f1 = res.data["first_frequency_dsm"][ok]
+    notes = [
+        f"{n} poses: {_status_counts(res.status)}; all quantities {t_all:.2f} s (target <= 10 s; "
+        f"issue 5's set statics + stiffness + frequency {times['+ stiffness + frequency']:.2f} s)",
+        f"2-core speed-up {t_seq / t_all:.2f}x (parallel=False {t_seq:.2f} s; one more "
+        f"parallel run used {busy:.2f} CPU-s per wall-s); every res.data "
+        f"array and the statuses np.array_equal(equal_nan=True): {identical}",
+        "per-pose cost (increments over statics alone, from the rows above): statics "
+        f"{1e6 * times['statics'] / n:.0f} µs/pose; "
+        + "; ".join(per_pose(k) for k in ("+ stiffness", "+ pose error", "+ frequency")),
+        f"first DSM frequency over the feasible poses: {np.nanmin(f1):.3f}-{np.nanmax(f1):.3f} "
+        f"Hz (median {np.nanmedian(f1):.3f})"
+        if n_ok
+        else "no feasible pose",
+        f"median of {repeats} interleaved rounds after a warm-up round; {os.cpu_count()} logical "
+        f"CPUs; load average {_load_average()}",
     ]
     return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
 

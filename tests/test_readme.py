@@ -19,5 +19,5 @@ def test_readme_python_blocks_run(tmp_path, monkeypatch):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # infeasible poses of the sweep are reported, not raised
         for code in blocks:
-            exec(compile(code, "README.md", "exec"), {})  # noqa: S102
+            exec(compile(code, "README.md", "exec"), {})
     assert (tmp_path / "cogiro.nc").is_file()
