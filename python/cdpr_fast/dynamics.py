@@ -28,7 +28,7 @@ from . import _core
 from .catenary import as_float_array
 from .errors import ConvergenceError, InvalidInputError, ModelValidityWarning
 from .robot import Robot
-from .statics import StaticsResult, core_robot, stiffness_matrix
+from .statics import StaticsResult, check_statics, core_robot, stiffness_matrix
 
 __all__ = [
     "FrequencyResponse",
@@ -55,14 +55,7 @@ def _invalid(field_name: str, message: str) -> InvalidInputError:
 
 
 def _check_statics(robot: Robot, statics: StaticsResult, *, catenary: bool = True) -> None:
-    if not isinstance(statics, StaticsResult):
-        raise _invalid("statics", f"expected a StaticsResult, got {type(statics).__name__}")
-    if statics.robot is not robot and statics.robot != robot:
-        raise _invalid("statics", "this statics result belongs to another robot")
-    if not statics.success:
-        raise _invalid("statics", "the statics result is not a solution")
-    if catenary and statics.model != "catenary":
-        raise _invalid("statics", "the dynamic stiffness needs a catenary statics result")
+    check_statics(robot, statics, catenary=catenary)
 
 
 def _pose6(statics: StaticsResult) -> FloatArray:

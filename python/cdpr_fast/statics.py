@@ -32,6 +32,7 @@ __all__ = [
     "PoseErrorResult",
     "StaticsBatch",
     "StaticsResult",
+    "check_statics",
     "core_robot",
     "forward_statics",
     "forward_statics_batch",
@@ -612,12 +613,7 @@ def stiffness_matrix(
     """
     _check_model("model", model, ("catenary", "spring", "spring-geometric"))
     core = core_robot(robot)
-    if not isinstance(statics, StaticsResult):
-        raise _invalid("statics", f"expected a StaticsResult, got {type(statics).__name__}")
-    if statics.robot is not robot and statics.robot != robot:
-        raise _invalid("statics", "this statics result belongs to another robot")
-    if not statics.success:
-        raise _invalid("statics", "the statics result is not a solution")
+    check_statics(robot, statics)
     k = _core.stiffness_matrix(
         core,
         np.concatenate([statics.pose.position, statics.pose.rotation]),
@@ -630,6 +626,25 @@ def stiffness_matrix(
         model=model,
     )
     return k.reshape(robot.dof, robot.dof)
+
+
+def check_statics(robot: Robot, statics: StaticsResult, *, catenary: bool = False) -> None:
+    """Check that ``statics`` is a solution of ``robot`` (of the catenary model if asked).
+
+    Raises
+    ------
+    InvalidInputError
+        Naming ``statics``: not a :class:`StaticsResult`, of another robot, not a solution, or
+        not a catenary solution when ``catenary``.
+    """
+    if not isinstance(statics, StaticsResult):
+        raise _invalid("statics", f"expected a StaticsResult, got {type(statics).__name__}")
+    if statics.robot is not robot and statics.robot != robot:
+        raise _invalid("statics", "this statics result belongs to another robot")
+    if not statics.success:
+        raise _invalid("statics", "the statics result is not a solution")
+    if catenary and statics.model != "catenary":
+        raise _invalid("statics", "this needs a catenary statics result")
 
 
 @dataclass(frozen=True)
