@@ -1775,7 +1775,8 @@ def bench_sweep(cfg: Config) -> SectionResult:
         f"2-core speed-up {t_seq / t_all:.2f}x (parallel=False {t_seq:.2f} s; one more "
         f"parallel run used {busy:.2f} CPU-s per wall-s); every res.data "
         f"array and the statuses np.array_equal(equal_nan=True): {identical}",
-        "per-pose cost (increments over statics alone, from the rows above): statics "
+        "per-pose cost (differences of the medians above, so within a few µs of noise; "
+        "negative = below it): statics "
         f"{1e6 * times['statics'] / n:.0f} µs/pose; "
         + "; ".join(per_pose(k) for k in ("+ stiffness", "+ pose error", "+ frequency")),
         f"first DSM frequency over the feasible poses: {np.nanmin(f1):.3f}-{np.nanmax(f1):.3f} "
