@@ -11,7 +11,7 @@
 use crate::catenary::State;
 use crate::error::CdprError;
 use crate::statics::CableStatics;
-use nalgebra::{DMatrix, Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 /// One cable as a finite-element chain.
 #[derive(Clone, Debug, PartialEq)]
@@ -103,33 +103,4 @@ fn negatives3(m: &Matrix3<f64>) -> u32 {
         .iter()
         .filter(|&&v| v < 0.0)
         .count() as u32
-}
-
-/// Dense assembly of a clamped chain (interior + B node) for tests: `(K, M)`, `3n × 3n`.
-pub fn dense(fe: &FeCable) -> (DMatrix<f64>, DMatrix<f64>) {
-    let n = fe.k.len();
-    let dofs = 3 * n;
-    let mut k = DMatrix::zeros(dofs, dofs);
-    let mut m = DMatrix::zeros(dofs, dofs);
-    for (e, ke) in fe.k.iter().enumerate() {
-        // Element e joins node e (0 = A, clamped) and node e + 1 (index e in the reduced set).
-        let j = e; // reduced index of node e + 1
-        let mut b = k.fixed_view_mut::<3, 3>(3 * j, 3 * j);
-        b += ke;
-        if e > 0 {
-            let i = e - 1;
-            let mut b = k.fixed_view_mut::<3, 3>(3 * i, 3 * i);
-            b += ke;
-            let mut b = k.fixed_view_mut::<3, 3>(3 * i, 3 * j);
-            b -= ke;
-            let mut b = k.fixed_view_mut::<3, 3>(3 * j, 3 * i);
-            b -= ke;
-        }
-    }
-    for (j, &mj) in fe.mass.iter().enumerate() {
-        for c in 0..3 {
-            m[(3 * j + c, 3 * j + c)] = mj;
-        }
-    }
-    (k, m)
 }
