@@ -604,7 +604,7 @@ pub fn inverse(
         curve_point(&geo[i].plane, c.weight, c.ea, tau, start, &opts.cable)
             .map_err(|e| e.in_field(&format!("cables[{i}].")))
     };
-    // Lowest admissible tension of each cable: tension_min, raised to just above the lowest
+    // Lowest admissible tension of each cable: tension_min, raised to KNEE_MARGIN × the lowest
     // tension its catenary can have at this span when tension_min lies below it.
     let mut lower = tmin.clone();
     let raise = |i: usize, lower: &mut Vec<f64>| -> Result<bool, CdprError> {
@@ -774,8 +774,10 @@ pub fn inverse(
 }
 
 /// A cable whose `tension_min` lies below the lowest tension its catenary can have at the
-/// span gets this multiple of that minimum as its lower bound (the force curve is singular at
-/// the minimum itself, where the tension no longer changes with the length).
+/// span gets this multiple of that minimum as its lower bound. The force curve is singular at
+/// the minimum itself (the tension no longer changes with the length) and strongly curved just
+/// above it: with 1.001 some poses needed 100 SQP steps or failed, with 1.05 none of 2000
+/// random R8/fc8 poses did.
 pub const KNEE_MARGIN: f64 = 1.05;
 
 /// The lowest tension at B that a cable spanning `plane` can have, over all unstrained lengths
