@@ -77,9 +77,7 @@ def as_float_array(name: str, value: ArrayLike) -> FloatArray:
             raise TypeError(f"dtype {arr.dtype}")
         return np.asarray(arr, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        err = InvalidInputError(f"{name}: expected real numbers, got {value!r} ({exc})")
-        err.field = name
-        raise err from None
+        raise InvalidInputError.of(name, f"expected real numbers, got {value!r} ({exc})") from None
 
 
 def _broadcast(
@@ -94,9 +92,7 @@ def _broadcast(
     vecs = {k: as_float_array(k, v) for k, v in (vectors or {}).items()}
     for k, v in vecs.items():
         if v.ndim == 0 or v.shape[-1] != 3:
-            err = InvalidInputError(f"{k}: expected shape (..., 3), got {v.shape}")
-            err.field = k
-            raise err
+            raise InvalidInputError.of(k, f"expected shape (..., 3), got {v.shape}")
     try:
         shape = np.broadcast_shapes(
             *(a.shape for a in arrays.values()), *(v.shape[:-1] for v in vecs.values())
@@ -510,9 +506,7 @@ def profile(
         Scalar call with a bad argument, or ``n < 2``.
     """
     if not isinstance(n, (int, np.integer)) or n < 2:
-        err = InvalidInputError(f"n: expected an integer >= 2, got {n!r}")
-        err.field = "n"
-        raise err
+        raise InvalidInputError.of("n", f"expected an integer >= 2, got {n!r}")
     shape, a = _broadcast({"fx": fx, "fz": fz, "l0": l0, "weight": weight, "ea": ea})
     pts, status = _core.catenary_profile_batch(
         a["fx"], a["fz"], a["l0"], a["weight"], a["ea"], int(n)

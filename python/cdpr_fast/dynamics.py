@@ -48,10 +48,7 @@ DEFAULT_ELEMENTS = 50
 AXIAL_WARNING_RATIO = 0.2  # warn when ω reaches 20 % of a cable's first axial frequency
 
 
-def _invalid(field_name: str, message: str) -> InvalidInputError:
-    err = InvalidInputError(f"{field_name}: {message}")
-    err.field = field_name
-    return err
+_invalid = InvalidInputError.of
 
 
 def _check_statics(robot: Robot, statics: StaticsResult, *, catenary: bool = True) -> None:

@@ -27,6 +27,14 @@ class InvalidInputError(CdprError, ValueError):
     field: str | None = None
     value: float | None = None
 
+    @classmethod
+    def of(cls, field: str, message: str, value: float | None = None) -> InvalidInputError:
+        """The error ``"<field>: <message>"`` with ``field`` (and ``value``) set."""
+        err = cls(f"{field}: {message}")
+        err.field = field
+        err.value = value
+        return err
+
 
 class InvalidConfigError(CdprError, ValueError):
     """A robot description (file or dataclass) is malformed or non-physical."""

@@ -59,10 +59,7 @@ PLATFORM_COLOR = "C0"
 CABLE_COLOR = "C3"
 
 
-def _invalid(name: str, message: str) -> InvalidInputError:
-    err = InvalidInputError(f"{name}: {message}")
-    err.field = name
-    return err
+_invalid = InvalidInputError.of
 
 
 def _new_axes(projection: str | None = None) -> Axes:

@@ -38,11 +38,7 @@ ORTHONORMAL_TOL = 1e-9
 """Tolerance on ``max|RᵀR − I|`` and ``|det R − 1|`` accepted by :meth:`Pose.from_matrix`."""
 
 
-def _input_error(name: str, message: str, value: float | None = None) -> InvalidInputError:
-    err = InvalidInputError(f"{name}: {message}")
-    err.field = name
-    err.value = value
-    return err
+_input_error = InvalidInputError.of
 
 
 def _real_array(name: str, value: object, shape: tuple[int, ...]) -> FloatArray:

@@ -56,10 +56,7 @@ footer { margin-top: 3em; font-size: 80%; color: #666; }
 """
 
 
-def _invalid(name: str, message: str) -> InvalidInputError:
-    err = InvalidInputError(f"{name}: {message}")
-    err.field = name
-    return err
+_invalid = InvalidInputError.of
 
 
 def _e(text: object) -> str:

@@ -46,7 +46,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -198,19 +198,43 @@ def _arrays_equal(a: object, b: object) -> bool:
     return bool(a == b)
 
 
-def _fields_equal(a: object, b: object) -> bool:
-    return all(
-        _arrays_equal(getattr(a, f.name), getattr(b, f.name))
-        for f in dataclasses.fields(a)  # type: ignore[arg-type]
-    )
+_R = TypeVar("_R", bound="_Record")
 
 
-def _fields_hash(obj: object) -> int:
-    parts: list[object] = []
-    for f in dataclasses.fields(obj):  # type: ignore[arg-type]
-        v = getattr(obj, f.name)
-        parts.append((v.shape, v.tobytes()) if isinstance(v, np.ndarray) else v)
-    return hash((type(obj).__name__, *parts))
+class _Record:
+    """Field-by-field equality (arrays by value), hashing and validated copies.
+
+    Shared by the frozen description dataclasses.
+    """
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not type(self):
+            return NotImplemented
+        return all(
+            _arrays_equal(getattr(self, f.name), getattr(other, f.name))
+            for f in dataclasses.fields(self)  # type: ignore[arg-type]
+        )
+
+    def __hash__(self) -> int:
+        parts: list[object] = []
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            v = getattr(self, f.name)
+            parts.append((v.shape, v.tobytes()) if isinstance(v, np.ndarray) else v)
+        return hash((type(self).__name__, *parts))
+
+    def replace(self: _R, **changes: Any) -> _R:
+        """Return a copy with some fields changed (validated again).
+
+        Parameters
+        ----------
+        **changes
+            New field values, by field name.
+
+        Returns
+        -------
+        The same type, validated.
+        """
+        return dataclasses.replace(self, **changes)  # type: ignore[type-var]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -244,7 +268,7 @@ _CABLE_CHECKS: dict[str, Callable[[str, object], object]] = {
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
-class Cable:
+class Cable(_Record):
     """One cable: geometry, elasticity, weight and tension bounds.
 
     Parameters
@@ -294,28 +318,6 @@ class Cable:
                 object.__setattr__(self, f.name, value)
             _check_tension_bounds(self.tension_min, self.tension_max)
 
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Cable):
-            return NotImplemented
-        return _fields_equal(self, other)
-
-    def __hash__(self) -> int:
-        return _fields_hash(self)
-
-    def replace(self, **changes: Any) -> Cable:
-        """Return a copy with some fields changed (validated again).
-
-        Parameters
-        ----------
-        **changes
-            New field values, by field name.
-
-        Returns
-        -------
-        Cable
-        """
-        return dataclasses.replace(self, **changes)
-
 
 # ---------------------------------------------------------------------------------------------
 # Platform
@@ -357,7 +359,7 @@ def _check_platform(
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
-class Platform:
+class Platform(_Record):
     """The moving platform: a rigid body (6 DOF) or a point mass (3 DOF).
 
     Parameters
@@ -391,32 +393,10 @@ class Platform:
         for name, value in zip(("kind", "mass", "center_of_mass", "inertia"), values, strict=True):
             object.__setattr__(self, name, value)
 
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Platform):
-            return NotImplemented
-        return _fields_equal(self, other)
-
-    def __hash__(self) -> int:
-        return _fields_hash(self)
-
     @property
     def dof(self) -> int:
         """Degrees of freedom: 6 (rigid) or 3 (point)."""
         return 6 if self.kind == "rigid" else 3
-
-    def replace(self, **changes: Any) -> Platform:
-        """Return a copy with some fields changed (validated again).
-
-        Parameters
-        ----------
-        **changes
-            New field values, by field name.
-
-        Returns
-        -------
-        Platform
-        """
-        return dataclasses.replace(self, **changes)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -478,7 +458,7 @@ def _cable_array(cables: tuple[Cable, ...], attr: str) -> FloatArray:
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
-class Robot:
+class Robot(_Record):
     """A cable-driven parallel robot: platform, cables and gravity.
 
     Parameters
@@ -524,14 +504,6 @@ class Robot:
             object.__setattr__(self, "gravity", gravity)
             home = _check_home_pose(self.platform.kind, self.home_pose)
             object.__setattr__(self, "home_pose", home)
-
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Robot):
-            return NotImplemented
-        return _fields_equal(self, other)
-
-    def __hash__(self) -> int:
-        return _fields_hash(self)
 
     def __getstate__(self) -> dict[str, Any]:
         # Pickle and deepcopy only the fields: derived arrays are recomputed lazily, and private
@@ -625,21 +597,6 @@ class Robot:
             raise err from None
 
     # -- modified copies ---------------------------------------------------------------------
-
-    def replace(self, **changes: Any) -> Robot:
-        """Return a copy with some fields changed (validated again).
-
-        Parameters
-        ----------
-        **changes
-            New field values, by field name (``name``, ``platform``, ``cables``, ``gravity``,
-            ``home_pose``).
-
-        Returns
-        -------
-        Robot
-        """
-        return dataclasses.replace(self, **changes)
 
     def with_cables(self, cables: Iterable[Cable]) -> Robot:
         """Return a copy with another set of cables.

@@ -47,10 +47,7 @@ StaticsModel = Literal["catenary", "spring"]
 StiffnessModel = Literal["catenary", "spring", "spring-geometric"]
 
 
-def _invalid(field_name: str, message: str) -> InvalidInputError:
-    err = InvalidInputError(f"{field_name}: {message}")
-    err.field = field_name
-    return err
+_invalid = InvalidInputError.of
 
 
 def core_robot(robot: Robot) -> Any:
@@ -125,21 +122,45 @@ def _poses_array(robot: Robot, poses: Sequence[Pose] | ArrayLike) -> FloatArray:
     return np.ascontiguousarray(arr, dtype=np.float64)
 
 
+def _wrench_rows(robot: Robot, value: ArrayLike, name: str, *, rows: bool) -> FloatArray:
+    """External wrenches as ``(n, 6)``: force [N], moment about the reference point [N m].
+
+    ``rows``: ``value`` is ``(n, 6)`` (``(n, 3)`` forces for a point platform) and errors name
+    the row (``name[i]``); else one wrench of any shape holding 6 (or 3) numbers.
+    """
+    arr = as_float_array(name, value)
+    arr = arr.reshape(-1, arr.shape[-1] if arr.ndim else 1) if rows else arr.reshape(1, -1)
+    point = robot.platform.kind == "point"
+    if arr.shape[1] == 3 and point:
+        arr = np.concatenate([arr, np.zeros_like(arr)], axis=1)
+    if arr.shape[1] != 6:
+        expect = "3 (force) or 6" if point else "6 (force, moment)"
+        raise _invalid(name, f"expected {expect} numbers, got {arr.shape[1]}")
+    for bad, why in (
+        (~np.isfinite(arr).all(axis=1), "must be finite"),
+        ((arr[:, 3:] != 0).any(axis=1) if point else None, "a point platform takes no moment"),
+    ):
+        if bad is not None and bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise _invalid(f"{name}[{i}]" if rows else name, f"{why}, got {arr[i].tolist()}")
+    return np.require(arr, np.float64, ["C", "A"])
+
+
 def _wrench_array(robot: Robot, wrench: ArrayLike | None, name: str = "wrench") -> FloatArray:
-    """An external wrench as ``(6,)``: force [N] and moment about the reference point [N m]."""
+    """One external wrench as ``(6,)`` (zero for None); see :func:`_wrench_rows`."""
     if wrench is None:
         return np.zeros(6)
-    arr = as_float_array(name, wrench).reshape(-1)
-    if arr.size == 3 and robot.platform.kind == "point":
-        arr = np.concatenate([arr, np.zeros(3)])
-    if arr.size != 6:
-        expect = "3 (force) or 6" if robot.platform.kind == "point" else "6 (force, moment)"
-        raise _invalid(name, f"expected {expect} numbers, got {arr.size}")
-    if not np.isfinite(arr).all():
-        raise _invalid(name, f"must be finite, got {arr.tolist()}")
-    if robot.platform.kind == "point" and np.any(arr[3:] != 0):
-        raise _invalid(name, "a point platform takes no moment")
-    return np.ascontiguousarray(arr, dtype=np.float64)
+    return _wrench_rows(robot, wrench, name, rows=False)[0]
+
+
+def load_of(robot: Robot, load: float | ArrayLike, name: str) -> tuple[float, FloatArray]:
+    """``(added mass [kg], wrench (6,))`` of one load: a mass (a number) or a wrench."""
+    if np.ndim(load) == 0:
+        mass = float(as_float_array(name, load))
+        if not (np.isfinite(mass) and mass >= 0):
+            raise _invalid(name, f"an added mass must be finite and >= 0 kg, got {load!r}")
+        return mass, np.zeros(6)
+    return 0.0, _wrench_array(robot, load, name)
 
 
 def _name_cables(robot: Robot, exc: CdprError) -> CdprError:
@@ -563,9 +584,7 @@ def forward_statics_batch(
         n = max(am.size, 1)
         w = np.zeros((n, 6))
     else:
-        wa = as_float_array("wrenches", wrenches)
-        wa = wa.reshape(-1, wa.shape[-1]) if wa.ndim else wa.reshape(1, 1)
-        w = np.stack([_wrench_array(robot, row, f"wrenches[{i}]") for i, row in enumerate(wa)])
+        w = _wrench_rows(robot, wrenches, "wrenches", rows=True)
         n = w.shape[0]
     if am.size == 0:
         am = np.zeros(n)
@@ -694,17 +713,9 @@ class PoseErrorResult:
 def _parse_loads(robot: Robot, loads: Sequence[float | ArrayLike]) -> tuple[FloatArray, FloatArray]:
     if np.ndim(cast(ArrayLike, loads)) == 0:
         raise _invalid("loads", "expected a sequence of added masses [kg] or wrenches")
-    masses, wrenches = [], []
-    for i, load in enumerate(loads):
-        if np.ndim(load) == 0:
-            mass = float(as_float_array(f"loads[{i}]", load))
-            if not (np.isfinite(mass) and mass >= 0):
-                raise _invalid(f"loads[{i}]", f"an added mass must be finite and >= 0, got {load}")
-            masses.append(mass)
-            wrenches.append(np.zeros(6))
-        else:
-            masses.append(0.0)
-            wrenches.append(_wrench_array(robot, load, f"loads[{i}]"))
+    parsed = [load_of(robot, load, f"loads[{i}]") for i, load in enumerate(loads)]
+    masses = [m for m, _ in parsed]
+    wrenches = [w for _, w in parsed]
     return np.array(masses, dtype=np.float64), np.array(wrenches, dtype=np.float64).reshape(-1, 6)
 
 

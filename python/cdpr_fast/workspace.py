@@ -27,7 +27,7 @@ from .catenary import as_float_array, report_failures
 from .errors import STATUS_OK, InvalidInputError
 from .pose import Pose
 from .robot import Robot
-from .statics import _poses_array, _wrench_array, core_robot
+from .statics import _poses_array, core_robot, load_of
 
 __all__ = ["PoseGrid", "SweepResult", "grid", "sweep"]
 
@@ -36,10 +36,7 @@ QUANTITIES = ("statics", "stiffness", "pose_error", "frequency")
 PER_CABLE = ("tensions", "tensions_spring", "unstrained_lengths", "length_difference")
 
 
-def _invalid(field_name: str, message: str) -> InvalidInputError:
-    err = InvalidInputError(f"{field_name}: {message}")
-    err.field = field_name
-    return err
+_invalid = InvalidInputError.of
 
 
 class PoseGrid(np.ndarray):
@@ -344,14 +341,9 @@ def sweep(
     axes = getattr(poses, "axes", {})
     p = _poses_array(robot, np.asarray(poses) if isinstance(poses, PoseGrid) else poses)
     if load is None:
-        wrench, added = np.zeros(6), 0.1 * robot.platform.mass
-    elif np.ndim(load) == 0:
-        added = float(as_float_array("load", load))
-        if not (np.isfinite(added) and added >= 0):
-            raise _invalid("load", f"an added mass must be finite and >= 0 kg, got {load!r}")
-        wrench = np.zeros(6)
+        added, wrench = 0.1 * robot.platform.mass, np.zeros(6)
     else:
-        wrench, added = _wrench_array(robot, load, "load"), 0.0
+        added, wrench = load_of(robot, load, "load")
     flags = {q: q in quantities for q in ("stiffness", "pose_error", "frequency")}
     n = p.shape[0]
     bounds = [(a, min(a + chunk, n)) for a in range(0, n, chunk)] or [(0, 0)]
