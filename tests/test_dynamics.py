@@ -77,8 +77,7 @@ def test_wittrick_williams_count_is_monotone_and_matches_the_modes():
     modes = D.natural_frequencies(robot, st, fmax=12.0)
     assert modes.frequencies.size == j[-1]
     # Between consecutive modes the count equals the number of modes below.
-    for k, f in enumerate(modes.frequencies):
-        assert modes.frequencies.size >= k
+    for f in modes.frequencies:
         below = int((modes.frequencies < f * (1 - 1e-8)).sum())
         jj0, ss = core.counts(np.array([2 * np.pi * f * (1 - 1e-8)]))
         assert int(jj0[0] + ss[0]) == below
