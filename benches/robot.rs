@@ -1,10 +1,11 @@
-//! Criterion benches of the robot-level kernels on the example robots (physics notes §7):
+//! Criterion benches of the robot-level kernels on the example robots (docs/examples.md):
 //! sag-aware inverse statics per pose, forward statics per load case, robot DSM evaluation
 //! and Wittrick–Williams count per frequency.
 use cdpr_core::dsm::RobotDsm;
 use cdpr_core::robot::examples::{cogiro, r8};
 use cdpr_core::robot::Pose;
-use cdpr_core::statics::{forward, inverse, Load, Model, StaticsOptions};
+use cdpr_core::state::{Load, Model};
+use cdpr_core::statics::{forward, inverse, StaticsOptions};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Vector3, Vector6};
 use std::hint::black_box;

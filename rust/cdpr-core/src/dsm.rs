@@ -1,4 +1,5 @@
-//! Dynamic stiffness of sagging cables and of the robot (physics notes §4–5).
+//! Dynamic stiffness of sagging cables and of the robot (docs/dynamics.md#cable-dsm,
+//! docs/dynamics.md#robot-dsm).
 //!
 //! Each cable is described in its chord frame `(e_c, e_n, e_v)` by the linear theory of Irvine &
 //! Caughey (1974) / Starossek (1991): uniform dynamic tension, no axial inertia. The clamped–free
@@ -12,8 +13,10 @@
 
 use crate::error::CdprError;
 use crate::fe_chain::FeCable;
-use crate::robot::{skew, Robot};
-use crate::statics::{gravity_of, CableStatics, Statics};
+use crate::parallel::map_indexed;
+use crate::platform::{assemble, geometric_stiffness, platform_mass};
+use crate::robot::Robot;
+use crate::state::{gravity_of, CableStatics, Statics};
 use nalgebra::{ComplexField, DMatrix, Matrix3, Vector3};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -125,8 +128,20 @@ pub struct CableDsm<T> {
     pub k24: T,
 }
 
+impl Damping {
+    /// Check the damping: finite, non-negative loss factor and viscous coefficient.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] naming `damping` (the loss factor) or `viscous`.
+    pub fn check(&self) -> Result<(), CdprError> {
+        crate::error::check_non_negative("damping", self.loss_factor)?;
+        crate::error::check_non_negative("viscous", self.viscous)?;
+        Ok(())
+    }
+}
+
 impl DsmCable {
-    /// Chord-frame parameters of a cable at a statics solution (physics notes §4.1).
+    /// Chord-frame parameters of a cable at a statics solution (docs/dynamics.md#cable-dsm).
     ///
     /// # Errors
     /// [`CdprError::Degenerate`] when the chord tension is not positive.
@@ -145,9 +160,9 @@ impl DsmCable {
         let fb = cs.plane.to_world(cs.fx, cs.fz);
         let t = ec.dot(&(fb - ez * (0.5 * cs.weight * cs.l0)));
         if !(t.is_finite() && t > 0.0) {
-            return Err(CdprError::Degenerate {
-                context: format!("chord tension {t} N is not positive: no cable DSM"),
-            });
+            return Err(CdprError::degenerate(format!(
+                "chord tension {t} N is not positive: no cable DSM"
+            )));
         }
         let q = cs.weight * horiz;
         let d = q * l * l / (8.0 * t);
@@ -237,7 +252,7 @@ impl DsmCable {
     }
 
     /// Free–free 6×6 DSM of the cable in its chord frame, DOF order
-    /// `(A: e_c, e_n, e_v, B: e_c, e_n, e_v)` (§4.3): the in-plane 4×4 with
+    /// `(A: e_c, e_n, e_v, B: e_c, e_n, e_v)` (docs/dynamics.md#cable-dsm): the in-plane 4×4 with
     /// `K11 = K33 = −K13 = K_a`, `K12 = K14 = −K_aψ`, `K23 = K34 = K_aψ`, `K22 = K44 = K_ww`,
     /// `K24`, and the out-of-plane string `[[K_vv, −(T/l) ω̄/sin ω̄], [·, K_vv]]`.
     pub fn free_free(&self, omega: f64) -> nalgebra::Matrix6<f64> {
@@ -267,9 +282,11 @@ impl DsmCable {
         k
     }
 
-    /// Number of clamped–clamped natural frequencies of the cable below `omega` (§5.2):
-    /// in-plane antisymmetric, in-plane symmetric and out-of-plane.
-    pub fn j0(&self, omega: f64) -> u32 {
+    /// Number of clamped–clamped natural frequencies of the cable below `omega`
+    /// (docs/dynamics.md#wittrick-williams): in-plane antisymmetric, in-plane symmetric and
+    /// out-of-plane. Saturates at `u64::MAX` for absurdly high frequencies.
+    #[must_use]
+    pub fn j0(&self, omega: f64) -> u64 {
         let wb = self.omega_bar(omega);
         if wb.is_nan() || wb <= 0.0 {
             return 0;
@@ -288,7 +305,10 @@ impl DsmCable {
                 (n0 - 1.0) + if f > 0.0 { 1.0 } else { 0.0 }
             }
         };
-        (anti + out + sym) as u32
+        // Float-to-integer casts saturate: no overflow for any finite or infinite ω̄.
+        (anti as u64)
+            .saturating_add(out as u64)
+            .saturating_add(sym as u64)
     }
 }
 
@@ -300,6 +320,8 @@ pub struct RobotDsm {
     pub rigid: bool,
     /// Per-cable DSM data.
     pub cables: Vec<DsmCable>,
+    /// Lever arms `r_i` of the cables [m] (the `lever` of each entry of `cables`).
+    pub levers: Vec<Vector3<f64>>,
     /// Geometric stiffness (rotation block) [N m/rad].
     pub k_geo: Matrix3<f64>,
     /// Platform mass matrix about p, `dof × dof`.
@@ -326,23 +348,16 @@ impl RobotDsm {
             .zip(robot.cables())
             .enumerate()
             .map(|(i, (cs, c))| {
-                DsmCable::from_statics(cs, c.density).map_err(|e| match e {
-                    CdprError::Degenerate { context } => CdprError::Degenerate {
-                        context: format!("cables[{i}]: {context}"),
-                    },
-                    other => other,
-                })
+                DsmCable::from_statics(cs, c.density)
+                    .map_err(|e| e.in_cable(i, &robot.cable_label(i)))
             })
             .collect::<Result<Vec<_>, _>>()?;
         let (fg, c) = gravity_of(robot, st);
-        let mut k_geo = -skew(&fg) * skew(&c);
-        for dc in &cables {
-            k_geo -= skew(&dc.force) * skew(&dc.lever);
-        }
-        let pf = robot.platform();
+        let k_geo = geometric_stiffness(cables.iter().map(|dc| (&dc.force, &dc.lever)), &fg, &c);
         let mass = platform_mass(robot, &st.pose, st.load.added_mass);
         Ok(RobotDsm {
-            rigid: pf.rigid,
+            rigid: robot.platform().rigid,
+            levers: cables.iter().map(|dc| dc.lever).collect(),
             cables,
             k_geo,
             mass,
@@ -359,31 +374,14 @@ impl RobotDsm {
     }
 
     /// Assemble `Σ Gᵢᵀ Kᵢ Gᵢ + geometric term − ω² M_p` from world-frame cable blocks.
+    #[must_use]
     pub fn assemble<T: ComplexField<RealField = f64> + Copy>(
         &self,
         omega: f64,
         blocks: &[Matrix3<T>],
     ) -> DMatrix<T> {
-        let n = self.dof();
-        let mut k = DMatrix::<T>::zeros(n, n);
-        for (dc, kb) in self.cables.iter().zip(blocks) {
-            let mut b00 = k.fixed_view_mut::<3, 3>(0, 0);
-            b00 += kb;
-            if self.rigid {
-                let rx = skew(&dc.lever).map(T::from_real);
-                let mut b01 = k.fixed_view_mut::<3, 3>(0, 3);
-                b01 -= kb * rx;
-                let mut b10 = k.fixed_view_mut::<3, 3>(3, 0);
-                b10 += rx * kb;
-                let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
-                b11 -= rx * kb * rx;
-            }
-        }
-        if self.rigid {
-            let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
-            b11 += self.k_geo.map(T::from_real);
-        }
-        k - self.mass.map(T::from_real) * T::from_real(omega * omega)
+        assemble(self.rigid, blocks, &self.levers, &self.k_geo)
+            - self.mass.map(T::from_real) * T::from_real(omega * omega)
     }
 
     /// Undamped robot DSM at `omega` [rad/s] (real symmetric at equilibrium).
@@ -425,25 +423,30 @@ impl RobotDsm {
     }
 
     /// Σ J0ᵢ(ω): clamped-cable natural frequencies below `omega`.
-    pub fn j0(&self, omega: f64) -> u32 {
-        self.cables.iter().map(|c| c.j0(omega)).sum()
+    #[must_use]
+    pub fn j0(&self, omega: f64) -> u64 {
+        self.cables
+            .iter()
+            .fold(0u64, |acc, c| acc.saturating_add(c.j0(omega)))
     }
 
     /// Wittrick–Williams parts at `omega`: `(Σ J0ᵢ, s{K_R})`; their sum is the number of
     /// natural frequencies below `omega`.
-    pub fn count(&self, omega: f64) -> (u32, u32) {
+    #[must_use]
+    pub fn count(&self, omega: f64) -> (u64, u64) {
         (self.j0(omega), negative_count(&self.matrix(omega)))
     }
 
     /// Robot DSM built from lumped-mass FE chains instead of the analytic cable DSMs, and the
     /// chains' clamped counts: `(K_R,FE(ω), Σ J0_FE)`.
-    pub fn fe_matrix(&self, chains: &[FeCable], omega: f64) -> (DMatrix<f64>, u32) {
-        let mut j0 = 0;
+    #[must_use]
+    pub fn fe_matrix(&self, chains: &[FeCable], omega: f64) -> (DMatrix<f64>, u64) {
+        let mut j0: u64 = 0;
         let blocks: Vec<Matrix3<f64>> = chains
             .iter()
             .map(|fe| {
                 let (k, c) = fe.condensed(omega);
-                j0 += c;
+                j0 = j0.saturating_add(c);
                 k
             })
             .collect();
@@ -467,31 +470,248 @@ impl RobotDsm {
     }
 }
 
-/// Platform mass matrix about the reference point `p` (§5.1), `dof × dof`:
-/// `[[m I, −m [c]×], [m [c]×, I_G − m [c]×[c]×]]` with `c = R c_p`, `I_G = R I_p Rᵀ`.
-pub fn platform_mass(robot: &Robot, pose: &crate::robot::Pose, added_mass: f64) -> DMatrix<f64> {
-    let pf = robot.platform();
-    let mp = pf.mass + added_mass;
-    if !pf.rigid {
-        return DMatrix::identity(3, 3) * mp;
+/// Check that every frequency is finite and non-negative [rad/s].
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] naming `omega` and the first bad value.
+pub fn check_frequencies(omegas: &[f64]) -> Result<(), CdprError> {
+    match omegas.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
+        Some(&w) => Err(CdprError::invalid(
+            "omega",
+            w,
+            "frequencies must be finite and >= 0",
+        )),
+        None => Ok(()),
     }
-    let rot = pose.rotation.matrix();
-    let c = rot * pf.com;
-    let cx = skew(&c);
-    let ig = rot * pf.inertia * rot.transpose();
-    let mut m = DMatrix::zeros(6, 6);
-    m.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(Matrix3::identity() * mp));
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-cx * mp));
-    m.fixed_view_mut::<3, 3>(3, 0).copy_from(&(cx * mp));
-    m.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(ig - cx * cx * mp));
-    m
+}
+
+/// Append the entries of `m` in row-major order.
+fn push_row_major<T: nalgebra::Scalar + Copy>(out: &mut Vec<T>, m: &DMatrix<T>) {
+    for i in 0..m.nrows() {
+        out.extend(m.row(i).iter().copied());
+    }
+}
+
+/// Per-cable chord-frame parameters of a robot DSM, one entry per cable.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CableParameters {
+    /// Irvine's parameter λ² [-].
+    pub lambda2: Vec<f64>,
+    /// Chord tension at mid-arc T [N].
+    pub tension: Vec<f64>,
+    /// Chord length l [m].
+    pub chord: Vec<f64>,
+    /// Effective length L_e [m].
+    pub effective_length: Vec<f64>,
+    /// First axial natural frequency [rad/s].
+    pub axial_frequency: Vec<f64>,
+    /// Chord frames `[e_c, e_n, e_v]` as columns, `(m, 3, 3)` row-major.
+    pub frame: Vec<f64>,
+}
+
+/// The robot DSM at one statics solution, optionally with lumped-mass FE chains of its cables,
+/// evaluated in batches over frequencies (rayon-parallel, independent of the thread count).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DsmModel {
+    /// The analytic robot DSM.
+    pub dsm: RobotDsm,
+    /// FE chains of the cables, when built.
+    pub fe: Option<Vec<FeCable>>,
+}
+
+impl DsmModel {
+    /// Build the DSM of a catenary statics solution, and FE chains of `elements` elements per
+    /// cable when asked.
+    ///
+    /// # Errors
+    /// As [`RobotDsm::new`] and [`FeCable::new`]; [`CdprError::InvalidInput`] for a statics
+    /// result that is not of the catenary model, or `elements == 0`.
+    pub fn new(robot: &Robot, st: &Statics, elements: Option<usize>) -> Result<Self, CdprError> {
+        if st.model != crate::state::Model::Catenary {
+            return Err(CdprError::invalid(
+                "statics",
+                f64::NAN,
+                "the DSM needs a catenary statics result",
+            ));
+        }
+        let dsm = RobotDsm::new(robot, st)?;
+        let fe = match elements {
+            Some(0) => {
+                return Err(CdprError::invalid(
+                    "elements",
+                    0.0,
+                    "expected a positive number of elements",
+                ))
+            }
+            Some(n) => Some(RobotDsm::fe_chains(robot, st, n)?),
+            None => None,
+        };
+        Ok(DsmModel { dsm, fe })
+    }
+
+    /// The FE chains when `fe`, None otherwise.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] naming `elements` when `fe` but no chains were built.
+    fn chains(&self, fe: bool) -> Result<Option<&[FeCable]>, CdprError> {
+        match (fe, &self.fe) {
+            (false, _) => Ok(None),
+            (true, Some(ch)) => Ok(Some(ch)),
+            (true, None) => Err(CdprError::invalid(
+                "elements",
+                f64::NAN,
+                "this DSM was built without FE chains",
+            )),
+        }
+    }
+
+    /// Wittrick–Williams counts `(Σ J0, s{K_R})` at each frequency [rad/s], analytic DSM or
+    /// (`fe`) FE chains.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] for a bad frequency or missing FE chains.
+    pub fn counts(
+        &self,
+        omegas: &[f64],
+        fe: bool,
+        parallel: bool,
+    ) -> Result<Vec<(u64, u64)>, CdprError> {
+        check_frequencies(omegas)?;
+        let chains = self.chains(fe)?;
+        Ok(map_indexed(omegas.len(), parallel, |k| match chains {
+            Some(ch) => {
+                let (m, j0) = self.dsm.fe_matrix(ch, omegas[k]);
+                (j0, negative_count(&m))
+            }
+            None => self.dsm.count(omegas[k]),
+        }))
+    }
+
+    /// Undamped robot DSM (real, symmetrised) at each frequency, `(n, dof, dof)` row-major.
+    ///
+    /// # Errors
+    /// As [`DsmModel::counts`].
+    pub fn undamped(
+        &self,
+        omegas: &[f64],
+        fe: bool,
+        parallel: bool,
+    ) -> Result<Vec<f64>, CdprError> {
+        check_frequencies(omegas)?;
+        let chains = self.chains(fe)?;
+        let ms = map_indexed(omegas.len(), parallel, |k| {
+            let m = match chains {
+                Some(ch) => self.dsm.fe_matrix(ch, omegas[k]).0,
+                None => self.dsm.matrix(omegas[k]),
+            };
+            (&m + m.transpose()) * 0.5
+        });
+        let mut out = Vec::with_capacity(ms.len() * self.dsm.dof() * self.dsm.dof());
+        for m in &ms {
+            push_row_major(&mut out, m);
+        }
+        Ok(out)
+    }
+
+    /// Damped (complex) robot DSM at each frequency, `(n, dof, dof)` row-major; with `inverse`
+    /// the receptance `K_R⁻¹` instead (NaN where singular).
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] for a bad frequency or damping.
+    pub fn damped(
+        &self,
+        omegas: &[f64],
+        damping: &Damping,
+        inverse: bool,
+        parallel: bool,
+    ) -> Result<Vec<Complex64>, CdprError> {
+        check_frequencies(omegas)?;
+        damping.check()?;
+        let n = self.dsm.dof();
+        let ms = map_indexed(omegas.len(), parallel, |k| {
+            let m = self.dsm.matrix_damped(omegas[k], damping);
+            if inverse {
+                m.try_inverse().unwrap_or_else(|| {
+                    DMatrix::from_element(n, n, Complex64::new(f64::NAN, f64::NAN))
+                })
+            } else {
+                m
+            }
+        });
+        let mut out = Vec::with_capacity(ms.len() * n * n);
+        for m in &ms {
+            push_row_major(&mut out, m);
+        }
+        Ok(out)
+    }
+
+    /// `(log |det K_R|, arg det K_R)` of the damped robot DSM at each frequency.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] for a bad frequency or damping.
+    pub fn slogdet(
+        &self,
+        omegas: &[f64],
+        damping: &Damping,
+        parallel: bool,
+    ) -> Result<Vec<(f64, f64)>, CdprError> {
+        check_frequencies(omegas)?;
+        damping.check()?;
+        Ok(map_indexed(omegas.len(), parallel, |k| {
+            self.dsm.slogdet(omegas[k], damping)
+        }))
+    }
+
+    /// World-frame undamped 3×3 cable blocks at each frequency, `(n, m, 3, 3)` row-major
+    /// (analytic DSM, or the condensed FE chains when `fe`).
+    ///
+    /// # Errors
+    /// As [`DsmModel::counts`].
+    pub fn cable_blocks(&self, omegas: &[f64], fe: bool) -> Result<Vec<f64>, CdprError> {
+        check_frequencies(omegas)?;
+        let chains = self.chains(fe)?;
+        let mut out = Vec::with_capacity(omegas.len() * self.dsm.cables.len() * 9);
+        for &om in omegas {
+            for (i, c) in self.dsm.cables.iter().enumerate() {
+                let b = match chains {
+                    Some(ch) => ch[i].condensed(om).0,
+                    None => c.world(&c.local(om)),
+                };
+                out.extend(b.transpose().iter().copied());
+            }
+        }
+        Ok(out)
+    }
+
+    /// Per-cable chord-frame parameters.
+    #[must_use]
+    pub fn cable_parameters(&self) -> CableParameters {
+        let c = &self.dsm.cables;
+        CableParameters {
+            lambda2: c.iter().map(|k| k.lambda2).collect(),
+            tension: c.iter().map(|k| k.tension).collect(),
+            chord: c.iter().map(|k| k.l).collect(),
+            effective_length: c.iter().map(|k| k.le).collect(),
+            axial_frequency: c.iter().map(DsmCable::axial_frequency).collect(),
+            frame: c
+                .iter()
+                .flat_map(|k| k.frame.transpose().iter().copied().collect::<Vec<_>>())
+                .collect(),
+        }
+    }
+
+    /// Platform mass matrix about the reference point, `(dof, dof)` row-major.
+    #[must_use]
+    pub fn mass_matrix(&self) -> Vec<f64> {
+        let mut out = Vec::new();
+        push_row_major(&mut out, &self.dsm.mass);
+        out
+    }
 }
 
 /// Number of negative eigenvalues of the symmetric part of `a` (Sylvester inertia by a
 /// Bunch–Parlett symmetric-pivoting LDLᵀ, with 1×1 and 2×2 pivots).
-pub fn negative_count(a: &DMatrix<f64>) -> u32 {
+pub fn negative_count(a: &DMatrix<f64>) -> u64 {
     let n = a.nrows();
     let mut m = (a + a.transpose()) * 0.5;
     let mut idx: Vec<usize> = (0..n).collect();
@@ -602,7 +822,7 @@ mod tests {
 
     #[test]
     fn irvine_caughey_symmetric_roots_are_zeros_of_delta() {
-        // physics notes §6 item 2, printed to 6 decimals: found to 1e-10 and compared to one
+        // Irvine & Caughey (1974) symmetric roots (docs/references.md#irvine-and-caughey-roots), printed to 6 decimals: found to 1e-10 and compared to one
         // unit of the last printed digit (15.450503 is 2 × 7.7252518369 = 15.4505036738
         // truncated, not rounded).
         for (l2, roots) in [

@@ -70,18 +70,24 @@ pub enum CdprError {
     Slack {
         /// What was found (which cable, which tension).
         context: String,
+        /// Indices of the cables concerned (empty when not known, e.g. a lone cable).
+        cables: Vec<usize>,
     },
     /// No admissible tension distribution exists.
     #[error("infeasible: {context}")]
     Infeasible {
         /// Which cables hit which bounds.
         context: String,
+        /// Indices of the cables named in `context`.
+        cables: Vec<usize>,
     },
     /// A configuration the model cannot represent (e.g. an exactly vertical cable folded on itself).
     #[error("degenerate configuration: {context}")]
     Degenerate {
         /// What is degenerate.
         context: String,
+        /// Indices of the cables concerned (empty when not about one cable).
+        cables: Vec<usize>,
     },
 }
 
@@ -92,6 +98,88 @@ impl CdprError {
             field: field.into(),
             value,
             reason: reason.into(),
+        }
+    }
+
+    /// Shorthand for [`CdprError::Slack`] (no cable index yet, see [`CdprError::in_cable`]).
+    pub fn slack(context: impl Into<String>) -> Self {
+        CdprError::Slack {
+            context: context.into(),
+            cables: Vec::new(),
+        }
+    }
+
+    /// Shorthand for [`CdprError::Degenerate`] (no cable index yet).
+    pub fn degenerate(context: impl Into<String>) -> Self {
+        CdprError::Degenerate {
+            context: context.into(),
+            cables: Vec::new(),
+        }
+    }
+
+    /// The cable indices this error is about (empty when none is known).
+    pub fn cables(&self) -> &[usize] {
+        match self {
+            CdprError::Slack { cables, .. }
+            | CdprError::Infeasible { cables, .. }
+            | CdprError::Degenerate { cables, .. } => cables,
+            CdprError::InvalidInput { .. } | CdprError::NotConverged { .. } => &[],
+        }
+    }
+
+    /// The same error located at cable `index`, called `label` in messages (e.g.
+    /// `"cable 'NE'"`): input fields get the prefix `cables[index].`, other errors the label
+    /// and the index as data.
+    pub fn in_cable(self, index: usize, label: &str) -> Self {
+        match self {
+            CdprError::InvalidInput {
+                field,
+                value,
+                reason,
+            } => CdprError::InvalidInput {
+                field: format!("cables[{index}].{field}"),
+                value,
+                reason: format!("{reason} ({label})"),
+            },
+            CdprError::NotConverged {
+                what,
+                iterations,
+                residual,
+            } => CdprError::NotConverged {
+                what: format!("{label}: {what}"),
+                iterations,
+                residual,
+            },
+            CdprError::Slack {
+                context,
+                mut cables,
+            } => {
+                cables.insert(0, index);
+                CdprError::Slack {
+                    context: format!("{label}: {context}"),
+                    cables,
+                }
+            }
+            CdprError::Infeasible {
+                context,
+                mut cables,
+            } => {
+                cables.insert(0, index);
+                CdprError::Infeasible {
+                    context: format!("{label}: {context}"),
+                    cables,
+                }
+            }
+            CdprError::Degenerate {
+                context,
+                mut cables,
+            } => {
+                cables.insert(0, index);
+                CdprError::Degenerate {
+                    context: format!("{label}: {context}"),
+                    cables,
+                }
+            }
         }
     }
 

@@ -1,5 +1,5 @@
 //! Lumped-mass finite-element chain of a sagging cable: the independent check of the DSM
-//! (physics notes §4.4).
+//! (docs/dynamics.md#fe-chain).
 //!
 //! `n` straight elements between nodes on the exact static catenary profile (equal unstrained
 //! arc lengths), each with the tangent stiffness `(EA/l0_e) n nᵀ + (T_e/l_e)(I − n nᵀ)` (T_e the
@@ -10,7 +10,7 @@
 
 use crate::catenary::State;
 use crate::error::CdprError;
-use crate::statics::CableStatics;
+use crate::state::CableStatics;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 /// One cable as a finite-element chain.
@@ -68,10 +68,10 @@ impl FeCable {
 
     /// Condensed 3×3 dynamic stiffness at B (world frame) and the number of natural frequencies
     /// of the chain with both ends clamped below `omega`.
-    pub fn condensed(&self, omega: f64) -> (Matrix3<f64>, u32) {
+    pub fn condensed(&self, omega: f64) -> (Matrix3<f64>, u64) {
         let w2 = omega * omega;
         let n = self.k.len();
-        let mut count = 0;
+        let mut count: u64 = 0;
         // Interior nodes j = 1..n−1 between elements j−1 and j (0-based elements).
         let mut schur: Option<Matrix3<f64>> = None; // D_{j−1}^{-1} contribution carried as K_j D⁻¹ K_j
         for j in 1..n {
@@ -80,7 +80,7 @@ impl FeCable {
                 Some(s) => a - s,
                 None => a,
             };
-            count += negatives3(&d);
+            count = count.saturating_add(negatives3(&d));
             // Coupling to the next node is −K_j: its Schur term K_j D⁻¹ K_j.
             let dinv = d
                 .try_inverse()
@@ -96,11 +96,11 @@ impl FeCable {
     }
 }
 
-fn negatives3(m: &Matrix3<f64>) -> u32 {
+fn negatives3(m: &Matrix3<f64>) -> u64 {
     let s = (m + m.transpose()) * 0.5;
     SymmetricEigen::new(s)
         .eigenvalues
         .iter()
         .filter(|&&v| v < 0.0)
-        .count() as u32
+        .count() as u64
 }

@@ -6,13 +6,16 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod catenary;
 pub mod dsm;
 pub mod error;
 pub mod fe_chain;
 pub mod parallel;
+pub mod platform;
 pub mod qp;
 pub mod robot;
+pub mod state;
 pub mod statics;
 pub mod stiffness;
 pub mod workspace;

@@ -44,6 +44,7 @@ pub struct Platform {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
     cables: Vec<RobotCable>,
+    names: Vec<String>,
     platform: Platform,
     gravity: f64,
 }
@@ -101,10 +102,87 @@ impl Robot {
             c.weight = c.density * gravity;
         }
         Ok(Robot {
+            names: (0..cables.len()).map(|i| i.to_string()).collect(),
             cables,
             platform,
             gravity,
         })
+    }
+
+    /// Build and validate a robot from per-cable columns: exit points and attachments `(m, 3)`
+    /// row-major, linear densities [kg/m], axial rigidities [N] and tension bounds [N] `(m,)`.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] for columns of inconsistent lengths, or as [`Robot::new`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn from_columns(
+        exit_points: &[f64],
+        attachments: &[f64],
+        density: &[f64],
+        ea: &[f64],
+        tension_min: &[f64],
+        tension_max: &[f64],
+        platform: Platform,
+        gravity: f64,
+    ) -> Result<Self, CdprError> {
+        let m = density.len();
+        for (name, len, want) in [
+            ("exit_points", exit_points.len(), 3 * m),
+            ("attachments", attachments.len(), 3 * m),
+            ("ea", ea.len(), m),
+            ("tension_min", tension_min.len(), m),
+            ("tension_max", tension_max.len(), m),
+        ] {
+            if len != want {
+                return Err(CdprError::invalid(
+                    name,
+                    len as f64,
+                    format!("expected {want} numbers for {m} cables"),
+                ));
+            }
+        }
+        let cables = (0..m)
+            .map(|i| RobotCable {
+                exit_point: Vector3::from_column_slice(&exit_points[3 * i..3 * i + 3]),
+                attachment: Vector3::from_column_slice(&attachments[3 * i..3 * i + 3]),
+                density: density[i],
+                weight: 0.0,
+                ea: ea[i],
+                tension_min: tension_min[i],
+                tension_max: tension_max[i],
+            })
+            .collect();
+        Robot::new(cables, platform, gravity)
+    }
+
+    /// The same robot with cable names (used in error messages; default: the indices).
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] naming `cable_names` when the count differs from the
+    /// number of cables.
+    pub fn with_names(mut self, names: Vec<String>) -> Result<Self, CdprError> {
+        if names.len() != self.cables.len() {
+            return Err(CdprError::invalid(
+                "cable_names",
+                names.len() as f64,
+                format!("expected {} names, one per cable", self.cables.len()),
+            ));
+        }
+        self.names = names;
+        Ok(self)
+    }
+
+    /// The cable names (the indices as text unless given by [`Robot::with_names`]).
+    pub fn cable_names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// `cable 'NAME'`: how messages refer to cable `i`.
+    pub fn cable_label(&self, i: usize) -> String {
+        match self.names.get(i) {
+            Some(name) => format!("cable '{name}'"),
+            None => format!("cable {i}"),
+        }
     }
 
     /// The cables.
@@ -193,6 +271,40 @@ impl Pose {
         })
     }
 
+    /// Pose from `[x, y, z, rx, ry, rz]` (position [m], rotation vector [rad]); errors name
+    /// `{field}.position` or `{field}.rotation`.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] for a slice that is not 6 long or non-finite values.
+    pub fn from_slice(field: &str, values: &[f64]) -> Result<Self, CdprError> {
+        if values.len() != 6 {
+            return Err(CdprError::invalid(
+                field,
+                values.len() as f64,
+                "expected 6 numbers [x, y, z, rx, ry, rz]",
+            ));
+        }
+        let v = |k: usize| Vector3::new(values[k], values[k + 1], values[k + 2]);
+        Pose::new(v(0), v(3)).map_err(|e| match e {
+            CdprError::InvalidInput {
+                field: f,
+                value,
+                reason,
+            } => CdprError::InvalidInput {
+                field: format!("{field}.{f}"),
+                value,
+                reason,
+            },
+            other => other,
+        })
+    }
+
+    /// `[x, y, z, rx, ry, rz]`: position [m] and rotation vector [rad].
+    pub fn to_array(&self) -> [f64; 6] {
+        let (p, r) = (self.position, self.rotation_vector());
+        [p[0], p[1], p[2], r[0], r[1], r[2]]
+    }
+
     /// Rotation vector of the orientation [rad].
     pub fn rotation_vector(&self) -> Vector3<f64> {
         log_so3(&self.rotation)
@@ -219,7 +331,7 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0)
 }
 
-/// The example robots of the physics notes (§7), for tests and benches.
+/// The bundled example robots (docs/examples.md), for tests and benches.
 pub mod examples {
     use super::{Platform, Robot, RobotCable};
     use nalgebra::{Matrix3, Vector3};
@@ -228,7 +340,7 @@ pub mod examples {
         Vector3::new(x, y, z)
     }
 
-    /// R8 (physics notes §7) with cable density `rho` [kg/m] (0.1 in the notes).
+    /// R8 (`examples/r8.toml`) with cable density `rho` [kg/m] (0.1 in the example file).
     pub fn r8(rho: f64) -> Robot {
         let a = [
             v(-2.0, -1.8, 3.0),
@@ -273,7 +385,7 @@ pub mod examples {
         Robot::new(cables, platform, 9.81).unwrap()
     }
 
-    /// CoGiRo (physics notes §7): steel Ø 4 mm, E = 100 GPa on A = 8.2051e-6 m².
+    /// CoGiRo (`examples/cogiro.toml`; Gouttefarde et al. 2015): steel Ø 4 mm, E = 100 GPa on A = 8.2051e-6 m².
     pub fn cogiro() -> Robot {
         let a = [
             v(-7.1775, -5.4361, 5.3911),

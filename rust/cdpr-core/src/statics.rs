@@ -1,4 +1,4 @@
-//! Robot statics with sagging cables (physics notes §3): the inverse problem (pose + wrench →
+//! Robot statics with sagging cables (docs/statics.md): the inverse problem (pose + wrench →
 //! tensions and unstrained lengths, minimising Σ τ_B² within the tension bounds), the forward
 //! problem (unstrained lengths + wrench → equilibrium pose), for the elastic-catenary model and
 //! the classic straight massless-spring model.
@@ -7,35 +7,11 @@ use crate::catenary::{solve_from, Cable, CablePlane, SolveOptions, State};
 use crate::error::CdprError;
 use crate::qp::{min_norm, QpError};
 use crate::robot::{Pose, Robot};
+use crate::state::{
+    external_wrench, residual_norm, wrench_residual, CableStatics, Load, Model, Statics,
+};
 use crate::stiffness::{cartesian, StiffnessModel};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector6};
-
-/// Cable model of a statics solve.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Model {
-    /// Elastic catenary (heavy, extensible cables).
-    Catenary,
-    /// Straight massless elastic cables (the classic CDPR model).
-    Spring,
-}
-
-/// External load on the platform, on top of its own weight.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Load {
-    /// Wrench (force [N], moment about the reference point [N m]), constant in the world frame.
-    pub wrench: Vector6<f64>,
-    /// Mass added at the platform's centre of mass [kg].
-    pub added_mass: f64,
-}
-
-impl Default for Load {
-    fn default() -> Self {
-        Load {
-            wrench: Vector6::zeros(),
-            added_mass: 0.0,
-        }
-    }
-}
 
 /// Tolerances of the robot-level solves.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,78 +34,6 @@ impl Default for StaticsOptions {
     }
 }
 
-/// One cable at a statics solution.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CableStatics {
-    /// The cable plane at this pose.
-    pub plane: CablePlane,
-    /// Lever arm `r_i = R b_i` [m].
-    pub lever: Vector3<f64>,
-    /// Horizontal force of the platform on the cable at B, in the cable plane [N].
-    pub fx: f64,
-    /// Vertical force of the platform on the cable at B [N].
-    pub fz: f64,
-    /// Unstrained length [m].
-    pub l0: f64,
-    /// Tension at the platform [N].
-    pub tension_platform: f64,
-    /// Tension at the exit point [N].
-    pub tension_exit: f64,
-    /// Axial rigidity [N] and weight per length [N/m] of the cable.
-    pub ea: f64,
-    /// Weight per unstrained length [N/m].
-    pub weight: f64,
-    /// Chord length |B − A| [m].
-    pub chord: f64,
-    /// True when a straight cable would be slack (spring model: chord shorter than `l0`).
-    pub slack: bool,
-}
-
-impl CableStatics {
-    /// World-frame force applied by the cable **on the platform** [N].
-    pub fn force_on_platform(&self) -> Vector3<f64> {
-        -self.plane.to_world(self.fx, self.fz)
-    }
-
-    /// The catenary state of this cable (no solve: an evaluation of the stored forces).
-    ///
-    /// # Errors
-    /// As [`State::new`].
-    pub fn state(&self) -> Result<State, CdprError> {
-        State::new(
-            self.fx,
-            self.fz,
-            &Cable::new(self.l0, self.weight, self.ea)?,
-        )
-    }
-
-    /// Unit chord direction from A to B.
-    pub fn chord_direction(&self) -> Vector3<f64> {
-        self.plane.to_world(self.plane.x, self.plane.z) / self.chord
-    }
-}
-
-/// Result of a statics solve.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Statics {
-    /// Platform pose.
-    pub pose: Pose,
-    /// Model used.
-    pub model: Model,
-    /// The load on top of the platform weight.
-    pub load: Load,
-    /// Per-cable results.
-    pub cables: Vec<CableStatics>,
-    /// Equilibrium residual: norm of (force [N], moment / length scale [N]).
-    pub residual: f64,
-    /// Outer iterations.
-    pub iterations: u32,
-    /// Indices of cables at `tension_min` (inverse problem).
-    pub at_min: Vec<usize>,
-    /// Indices of cables at `tension_max` (inverse problem).
-    pub at_max: Vec<usize>,
-}
-
 /// Per-cable geometry at a pose.
 struct Geometry {
     plane: CablePlane,
@@ -147,7 +51,7 @@ fn geometry(robot: &Robot, pose: &Pose) -> Result<Vec<Geometry>, CdprError> {
             let lever = pose.rotation * c.attachment;
             let b = pose.position + lever;
             let plane = CablePlane::new(&c.exit_point, &b)
-                .map_err(|e| e.in_field(&format!("cables[{i}].")))?;
+                .map_err(|e| e.in_cable(i, &robot.cable_label(i)))?;
             let d = b - c.exit_point;
             let chord = d.norm();
             Ok(Geometry {
@@ -158,46 +62,6 @@ fn geometry(robot: &Robot, pose: &Pose) -> Result<Vec<Geometry>, CdprError> {
             })
         })
         .collect()
-}
-
-/// Gravity force on the platform (with the added mass) and the world COM lever `c = R c_p`.
-fn gravity(robot: &Robot, pose: &Pose, load: &Load) -> (Vector3<f64>, Vector3<f64>) {
-    let pf = robot.platform();
-    let fg = Vector3::new(0.0, 0.0, -(pf.mass + load.added_mass) * robot.gravity());
-    let c = if pf.rigid {
-        pose.rotation * pf.com
-    } else {
-        Vector3::zeros()
-    };
-    (fg, c)
-}
-
-/// External wrench: weight at the COM plus the load wrench (moments about p).
-fn external_wrench(robot: &Robot, pose: &Pose, load: &Load) -> Vector6<f64> {
-    let (fg, c) = gravity(robot, pose, load);
-    let f = fg + load.wrench.fixed_rows::<3>(0);
-    let m = c.cross(&fg) + load.wrench.fixed_rows::<3>(3);
-    Vector6::new(f[0], f[1], f[2], m[0], m[1], m[2])
-}
-
-/// Sum of the cable wrenches and the external wrench (zero at equilibrium).
-fn wrench_residual(cables: &[CableStatics], ext: &Vector6<f64>) -> Vector6<f64> {
-    let mut r = *ext;
-    for c in cables {
-        let f = c.force_on_platform();
-        let m = c.lever.cross(&f);
-        r += Vector6::new(f[0], f[1], f[2], m[0], m[1], m[2]);
-    }
-    r
-}
-
-fn residual_norm(robot: &Robot, r: &Vector6<f64>) -> f64 {
-    let l = robot.length_scale();
-    if robot.platform().rigid {
-        (r.fixed_rows::<3>(0).norm_squared() + (r.fixed_rows::<3>(3) / l).norm_squared()).sqrt()
-    } else {
-        r.fixed_rows::<3>(0).norm()
-    }
 }
 
 fn weight_scale(robot: &Robot, load: &Load) -> f64 {
@@ -226,11 +90,11 @@ fn curve_point(
 ) -> Result<CurvePoint, CdprError> {
     let (x, z) = (plane.x, plane.z);
     let chord = x.hypot(z);
-    let slack = || CdprError::Slack {
-        context: format!(
+    let slack = || {
+        CdprError::slack(format!(
             "no cable length gives tension {tau} N at this pose (span {chord} m, weight \
              {weight} N/m): below the lowest tension of the catenary"
-        ),
+        ))
     };
     if x == 0.0 {
         // Vertical: fx = 0, fz = ±τ, l0 from z = σ l0 + l0 (2 fz − w l0)/(2 EA).
@@ -338,16 +202,19 @@ fn curve_point(
 }
 
 fn qp_error(robot: &Robot, e: QpError, nineq_min: usize) -> CdprError {
+    let cable = |j: usize| if j < nineq_min { j } else { j - nineq_min };
     let name = |j: usize| {
+        let i = cable(j);
         if j < nineq_min {
             format!(
-                "cable {j} at tension_min = {} N",
-                robot.cables()[j].tension_min
+                "{} at tension_min = {} N",
+                robot.cable_label(i),
+                robot.cables()[i].tension_min
             )
         } else {
-            let i = j - nineq_min;
             format!(
-                "cable {i} at tension_max = {} N",
+                "{} at tension_max = {} N",
+                robot.cable_label(i),
                 robot.cables()[i].tension_max
             )
         }
@@ -355,7 +222,10 @@ fn qp_error(robot: &Robot, e: QpError, nineq_min: usize) -> CdprError {
     match e {
         QpError::Infeasible { violated, active } => {
             let act: Vec<String> = active.iter().map(|&j| name(j)).collect();
+            let mut cables = vec![cable(violated)];
+            cables.extend(active.iter().map(|&j| cable(j)));
             CdprError::Infeasible {
+                cables,
                 context: format!(
                     "no tension distribution within the bounds: {} cannot be met{}",
                     name(violated).replace(" at ", " reaching "),
@@ -371,6 +241,7 @@ fn qp_error(robot: &Robot, e: QpError, nineq_min: usize) -> CdprError {
             context: "the cables cannot balance the wrench at this pose (the wrench matrix is \
                       rank deficient or the wrench lies outside its range)"
                 .into(),
+            cables: Vec::new(),
         },
         QpError::IterationLimit => CdprError::NotConverged {
             what: "tension-distribution QP".into(),
@@ -602,7 +473,7 @@ pub fn inverse(
     let curve = |i: usize, tau: f64, start: Option<(f64, f64, f64)>| {
         let c = &robot.cables()[i];
         curve_point(&geo[i].plane, c.weight, c.ea, tau, start, &opts.cable)
-            .map_err(|e| e.in_field(&format!("cables[{i}].")))
+            .map_err(|e| e.in_cable(i, &robot.cable_label(i)))
     };
     // Lowest admissible tension of each cable: tension_min, raised to KNEE_MARGIN × the lowest
     // tension its catenary can have at this span when tension_min lies below it.
@@ -610,7 +481,7 @@ pub fn inverse(
     let raise = |i: usize, lower: &mut Vec<f64>| -> Result<bool, CdprError> {
         let c = &robot.cables()[i];
         let knee = min_tension(&geo[i].plane, c.weight, c.ea, &opts.cable)
-            .map_err(|e| e.in_field(&format!("cables[{i}].")))?;
+            .map_err(|e| e.in_cable(i, &robot.cable_label(i)))?;
         let new = (KNEE_MARGIN * knee).max(c.tension_min);
         if new > lower[i] * (1.0 + 1e-12) {
             lower[i] = new;
@@ -806,9 +677,7 @@ pub fn min_tension(
         let df = -s
             .flexibility()
             .try_inverse()
-            .ok_or_else(|| CdprError::Degenerate {
-                context: "singular flexibility".into(),
-            })?
+            .ok_or_else(|| CdprError::degenerate("singular flexibility"))?
             * s.dendpoint_dl0();
         Ok(((s.fx * df[0] + s.fz * df[1]) / s.tau_b, s.tau_b))
     };
@@ -891,11 +760,11 @@ fn cables_at(
             }
             Model::Catenary => {
                 let cable = Cable::new(l0[i], c.weight, c.ea)
-                    .map_err(|e| e.in_field(&format!("cables[{i}].")))?;
+                    .map_err(|e| e.in_cable(i, &robot.cable_label(i)))?;
                 let start = starts.map(|s| (s[i].fx, s[i].fz));
                 let sol = solve_from(g.plane.x, g.plane.z, &cable, opts, start)
                     .or_else(|_| solve_from(g.plane.x, g.plane.z, &cable, opts, None))
-                    .map_err(|e| e.in_field(&format!("cables[{i}].")))?;
+                    .map_err(|e| e.in_cable(i, &robot.cable_label(i)))?;
                 Ok(catenary_cable(g, &sol.state))
             }
         })
@@ -1037,80 +906,6 @@ pub fn forward(
         cables,
         residual: rn,
         iterations,
-        at_min: vec![],
-        at_max: vec![],
-    })
-}
-
-/// The gravity force (with the added mass) and world COM lever of a statics result.
-pub fn gravity_of(robot: &Robot, st: &Statics) -> (Vector3<f64>, Vector3<f64>) {
-    gravity(robot, &st.pose, &st.load)
-}
-
-/// Equilibrium residual vector (force, moment about p) of a statics result.
-pub fn residual_vector(robot: &Robot, st: &Statics) -> Vector6<f64> {
-    wrench_residual(&st.cables, &external_wrench(robot, &st.pose, &st.load))
-}
-
-/// Rebuild a statics result from stored parts (pose, in-plane forces, unstrained lengths),
-/// without solving anything: the cable planes and levers follow from the pose, the tensions
-/// from the forces (catenary states are evaluated, not solved).
-///
-/// # Errors
-/// [`CdprError::InvalidInput`] for lengths that do not match the robot or invalid forces.
-pub fn from_parts(
-    robot: &Robot,
-    pose: &Pose,
-    fx: &[f64],
-    fz: &[f64],
-    l0: &[f64],
-    model: Model,
-    load: &Load,
-) -> Result<Statics, CdprError> {
-    let m = robot.m();
-    for (name, len) in [
-        ("fx", fx.len()),
-        ("fz", fz.len()),
-        ("unstrained_lengths", l0.len()),
-    ] {
-        if len != m {
-            return Err(CdprError::invalid(
-                name,
-                len as f64,
-                format!("expected {m} values, one per cable"),
-            ));
-        }
-    }
-    let geo = geometry(robot, pose)?;
-    let cables = geo
-        .iter()
-        .zip(robot.cables())
-        .enumerate()
-        .map(|(i, (g, c))| {
-            let pre = format!("cables[{i}].");
-            match model {
-                Model::Catenary => {
-                    let cable = Cable::new(l0[i], c.weight, c.ea).map_err(|e| e.in_field(&pre))?;
-                    let s = State::new(fx[i], fz[i], &cable).map_err(|e| e.in_field(&pre))?;
-                    Ok(catenary_cable(g, &s))
-                }
-                Model::Spring => {
-                    crate::error::check_positive(&format!("{pre}l0"), l0[i])?;
-                    let tau = fx[i].hypot(fz[i]);
-                    Ok(straight_cable(g, c, tau, l0[i], tau == 0.0))
-                }
-            }
-        })
-        .collect::<Result<Vec<_>, CdprError>>()?;
-    let ext = external_wrench(robot, pose, load);
-    let residual = residual_norm(robot, &wrench_residual(&cables, &ext));
-    Ok(Statics {
-        pose: *pose,
-        model,
-        load: *load,
-        cables,
-        residual,
-        iterations: 0,
         at_min: vec![],
         at_max: vec![],
     })

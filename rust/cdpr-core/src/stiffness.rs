@@ -1,13 +1,16 @@
-//! Cartesian stiffness of the platform (physics notes §3.5) for three cable models.
+//! Cartesian stiffness of the platform (docs/statics.md#cartesian-stiffness) for three cable
+//! models.
 //!
 //! `K = Σ G_iᵀ K_i G_i + [[0, 0], [0, K_geo]]`, `G_i = [I₃, −[r_i]×]`,
 //! `K_geo = −Σ [f_i]× [r_i]× − [f_g]× [c]×` (f_i the cable forces on the platform, f_g the
-//! weight applied at the COM lever c). Restoring convention: `δwrench = −K δX`.
+//! weight applied at the COM lever c), assembled by [`crate::platform::assemble`].
+//! Restoring convention: `δwrench = −K δX`.
 
 use crate::catenary::stiffness_world;
 use crate::error::CdprError;
-use crate::robot::{skew, Robot};
-use crate::statics::{gravity_of, Statics};
+use crate::platform::{assemble, geometric_stiffness};
+use crate::robot::Robot;
+use crate::state::{gravity_of, Model, Statics};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Which cable model the stiffness uses.
@@ -23,50 +26,51 @@ pub enum StiffnessModel {
     SpringGeometric,
 }
 
-/// Assemble `Σ G_iᵀ K_i G_i + geometric term` from per-cable (K_i, force on platform, lever).
-fn assemble(
-    rigid: bool,
-    parts: &[(Matrix3<f64>, Vector3<f64>, Vector3<f64>)],
-    f_ext: &Vector3<f64>,
-    c: &Vector3<f64>,
-) -> DMatrix<f64> {
-    let n = if rigid { 6 } else { 3 };
-    let mut k = DMatrix::zeros(n, n);
-    let mut kgeo = Matrix3::zeros();
-    for (ki, fi, ri) in parts {
-        let rx = skew(ri);
-        let mut b00 = k.fixed_view_mut::<3, 3>(0, 0);
-        b00 += ki;
-        if rigid {
-            let mut b01 = k.fixed_view_mut::<3, 3>(0, 3);
-            b01 -= ki * rx;
-            let mut b10 = k.fixed_view_mut::<3, 3>(3, 0);
-            b10 += rx * ki;
-            let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
-            b11 -= rx * ki * rx;
-            kgeo -= skew(fi) * rx;
+impl std::str::FromStr for StiffnessModel {
+    type Err = CdprError;
+
+    /// `"catenary"`, `"spring"` or `"spring-geometric"`.
+    fn from_str(name: &str) -> Result<Self, CdprError> {
+        match name {
+            "catenary" => Ok(StiffnessModel::Catenary),
+            "spring" => Ok(StiffnessModel::Spring),
+            "spring-geometric" => Ok(StiffnessModel::SpringGeometric),
+            other => Err(CdprError::invalid(
+                format!("model = {other:?}"),
+                f64::NAN,
+                "expected 'catenary', 'spring' or 'spring-geometric'",
+            )),
         }
     }
-    if rigid {
-        kgeo -= skew(f_ext) * skew(c);
-        let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
-        b11 += kgeo;
-    }
-    k
 }
 
 /// Cartesian stiffness (6×6 rigid, 3×3 point platform) [N/m, N, N m/rad] at a statics result.
 ///
 /// # Errors
-/// [`CdprError`] if a stored cable state is invalid (cannot happen for a solver result).
+/// [`CdprError::InvalidInput`] for the catenary stiffness of a spring statics result (its
+/// cables have no catenary state); [`CdprError`] if a stored cable state is invalid (cannot
+/// happen for a solver result).
+#[must_use = "the stiffness is the result"]
 pub fn cartesian(
     robot: &Robot,
     st: &Statics,
     model: StiffnessModel,
 ) -> Result<DMatrix<f64>, CdprError> {
+    if model == StiffnessModel::Catenary && st.model != Model::Catenary {
+        return Err(CdprError::invalid(
+            "model = 'catenary'",
+            f64::NAN,
+            "the catenary stiffness needs a catenary statics result",
+        ));
+    }
     let rigid = robot.platform().rigid;
     let (fg, c) = gravity_of(robot, st);
-    let mut parts = Vec::with_capacity(st.cables.len());
+    let m = st.cables.len();
+    let (mut blocks, mut forces, mut levers) = (
+        Vec::with_capacity(m),
+        Vec::with_capacity(m),
+        Vec::with_capacity(m),
+    );
     for cs in &st.cables {
         if cs.slack {
             continue; // a slack straight cable carries no force and has no stiffness
@@ -75,23 +79,26 @@ pub fn cartesian(
         let eet = e * e.transpose();
         match model {
             StiffnessModel::Catenary => {
-                let ki = stiffness_world(&cs.state()?, &cs.plane)?;
-                parts.push((ki, cs.force_on_platform(), cs.lever));
+                blocks.push(stiffness_world(&cs.state()?, &cs.plane)?);
+                forces.push(cs.force_on_platform());
             }
             StiffnessModel::Spring => {
-                parts.push((eet * (cs.ea / cs.l0), Vector3::zeros(), cs.lever));
+                blocks.push(eet * (cs.ea / cs.l0));
+                forces.push(Vector3::zeros());
             }
             StiffnessModel::SpringGeometric => {
                 let tau = cs.tension_platform;
-                let ki = eet * (cs.ea / cs.l0) + (Matrix3::identity() - eet) * (tau / cs.chord);
-                parts.push((ki, -e * tau, cs.lever));
+                blocks.push(eet * (cs.ea / cs.l0) + (Matrix3::identity() - eet) * (tau / cs.chord));
+                forces.push(-e * tau);
             }
         }
+        levers.push(cs.lever);
     }
     let f_ext = if model == StiffnessModel::Spring {
         Vector3::zeros()
     } else {
         fg
     };
-    Ok(assemble(rigid, &parts, &f_ext, &c))
+    let k_geo = geometric_stiffness(forces.iter().zip(&levers), &f_ext, &c);
+    Ok(assemble(rigid, &blocks, &levers, &k_geo))
 }

@@ -1,13 +1,21 @@
-//! Workspace sweeps: every per-pose quantity of the statics and dynamics, for many poses.
+//! Workspace sweeps: the per-pose quantities of the statics and dynamics, for many poses
+//! (docs/workspace.md#the-sweep).
 //!
 //! Each pose is independent (one inverse solve per model, forward solves under the load, the
-//! stiffness, the first natural frequencies), so a sweep is an item-parallel map whose results
-//! do not depend on the number of threads.
+//! stiffness, the spring and sag-static first frequencies, and the robot DSM), so a sweep is an
+//! item-parallel map whose results do not depend on the number of threads. The first natural
+//! frequency of the DSM is not searched here: the sweep keeps each pose's [`RobotDsm`], and the
+//! one Wittrick–Williams search of the package (in Python) drives [`Sweep::counts`], batched
+//! over poses.
 
-use crate::dsm::{platform_mass, RobotDsm};
+use crate::batch::rows;
+use crate::dsm::{check_frequencies, RobotDsm};
 use crate::error::{CdprError, Status};
+use crate::parallel::map_indexed;
+use crate::platform::platform_mass;
 use crate::robot::{Pose, Robot};
-use crate::statics::{forward, inverse, Load, Model, StaticsOptions};
+use crate::state::{Load, Model};
+use crate::statics::{forward, inverse, StaticsOptions};
 use crate::stiffness::{cartesian, StiffnessModel};
 use nalgebra::{DMatrix, SymmetricEigen};
 
@@ -20,12 +28,11 @@ pub struct SweepOptions {
     pub stiffness: bool,
     /// Compute the pose error under `load` (catenary and spring, lengths held).
     pub pose_error: bool,
-    /// Compute the first natural frequencies (DSM, spring, sag-static) and the cable-mode count.
+    /// Compute the spring and sag-static first frequencies and the cable-mode count, and keep
+    /// the DSM for the search of the first DSM frequency.
     pub frequency: bool,
     /// Statics tolerances.
     pub statics: StaticsOptions,
-    /// Relative tolerance of the first DSM frequency.
-    pub rtol_frequency: f64,
 }
 
 impl Default for SweepOptions {
@@ -36,7 +43,6 @@ impl Default for SweepOptions {
             pose_error: true,
             frequency: true,
             statics: StaticsOptions::default(),
-            rtol_frequency: 1e-9,
         }
     }
 }
@@ -62,10 +68,10 @@ pub struct SweepPoint {
     pub pose_error: [f64; 2],
     /// Rotation error norm under the load, catenary / spring [rad].
     pub rotation_error: [f64; 2],
-    /// First natural frequency: DSM, spring, sag-static [rad/s].
-    pub first_frequency: [f64; 3],
+    /// First natural frequency of the spring and the sag-static models [rad/s].
+    pub first_frequency: [f64; 2],
     /// Clamped-cable natural frequencies below the first sag-static (platform) frequency.
-    pub cable_modes_below_platform: u32,
+    pub cable_modes_below_platform: u64,
     /// Status of the pose error (a forward solve under the load can fail where the statics
     /// succeeded; its fields are then NaN and the rest of the pose is kept).
     pub pose_error_status: Status,
@@ -85,76 +91,42 @@ fn block_min(k: &DMatrix<f64>, start: usize) -> f64 {
 
 /// Smallest ω² of `K φ = ω² M φ` (M positive definite).
 fn min_eigen(k: &DMatrix<f64>, m: &DMatrix<f64>) -> Result<f64, CdprError> {
-    let ch = m.clone().cholesky().ok_or_else(|| CdprError::Degenerate {
-        context: "platform mass matrix is not positive definite".into(),
-    })?;
+    let ch = m
+        .clone()
+        .cholesky()
+        .ok_or_else(|| CdprError::degenerate("platform mass matrix is not positive definite"))?;
     let l = ch.l();
     let linv = l
         .clone()
         .try_inverse()
-        .ok_or_else(|| CdprError::Degenerate {
-            context: "platform mass matrix is singular".into(),
-        })?;
+        .ok_or_else(|| CdprError::degenerate("platform mass matrix is singular"))?;
     let a = &linv * ((k + k.transpose()) * 0.5) * linv.transpose();
     Ok(SymmetricEigen::new(a).eigenvalues.min())
 }
 
-/// First natural frequencies `[DSM, spring, sag-static]` [rad/s] and the clamped-cable modes
-/// below the sag-static one.
+/// First natural frequencies `[spring, sag-static]` [rad/s] and the clamped-cable modes below
+/// the sag-static one.
 fn first_frequencies(
     robot: &Robot,
     pose: &Pose,
     dsm: &RobotDsm,
     kc: &DMatrix<f64>,
     ks: &DMatrix<f64>,
-    rtol: f64,
-) -> Result<([f64; 3], u32), CdprError> {
+) -> Result<([f64; 2], u64), CdprError> {
     let mass = platform_mass(robot, pose, 0.0);
     let w_sag = min_eigen(kc, &mass)?;
     let w_spr = min_eigen(ks, &mass)?;
     if w_sag.is_nan() || w_sag <= 0.0 {
-        return Err(CdprError::Degenerate {
-            context: "unstable equilibrium: the catenary stiffness is not positive definite".into(),
-        });
+        return Err(CdprError::degenerate(
+            "unstable equilibrium: the catenary stiffness is not positive definite",
+        ));
     }
     let w_sag = w_sag.sqrt();
-    let below = dsm.j0(w_sag);
-    // First DSM frequency: bisection on the Wittrick–Williams count J(ω) ≥ 1.
-    let count = |w: f64| {
-        let (j0, s) = dsm.count(w);
-        j0 + s
-    };
-    if count(0.0) != 0 {
-        return Err(CdprError::Degenerate {
-            context: "unstable equilibrium: the robot DSM is indefinite at zero frequency".into(),
-        });
-    }
-    let mut hi = w_sag;
-    let mut grow = 0;
-    while count(hi) < 1 {
-        hi *= 2.0;
-        grow += 1;
-        if grow > 60 {
-            return Err(CdprError::NotConverged {
-                what: "first natural frequency (no mode found)".into(),
-                iterations: grow,
-                residual: f64::NAN,
-            });
-        }
-    }
-    let mut lo = 0.0;
-    while hi - lo > rtol * hi {
-        let mid = 0.5 * (lo + hi);
-        if count(mid) >= 1 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Ok(([0.5 * (lo + hi), w_spr.max(0.0).sqrt(), w_sag], below))
+    Ok(([w_spr.max(0.0).sqrt(), w_sag], dsm.j0(w_sag)))
 }
 
-/// Every sweep quantity at one pose.
+/// Every sweep quantity at one pose, and the robot DSM there when the frequencies were asked
+/// for and could be evaluated.
 ///
 /// # Errors
 /// An error of the inverse statics (infeasible pose, ...) fails the pose. A failure of the
@@ -163,7 +135,7 @@ pub fn sweep_pose(
     robot: &Robot,
     pose: &Pose,
     opts: &SweepOptions,
-) -> Result<SweepPoint, CdprError> {
+) -> Result<(SweepPoint, Option<RobotDsm>), CdprError> {
     let nan = f64::NAN;
     let none = Load::default();
     let cat = inverse(robot, pose, Model::Catenary, &none, &opts.statics)?;
@@ -180,7 +152,7 @@ pub fn sweep_pose(
         min_rotational_stiffness: [nan; 2],
         pose_error: [nan; 2],
         rotation_error: [nan; 2],
-        first_frequency: [nan; 3],
+        first_frequency: [nan; 2],
         cable_modes_below_platform: 0,
         pose_error_status: Status::Ok,
         frequency_status: Status::Ok,
@@ -211,14 +183,190 @@ pub fn sweep_pose(
             Err(e) => p.pose_error_status = e.status(),
         }
     }
-    if opts.frequency {
-        match first_frequencies(robot, pose, &dsm, &kc, &ks, opts.rtol_frequency) {
-            Ok((f, n)) => {
-                p.first_frequency = f;
-                p.cable_modes_below_platform = n;
-            }
-            Err(e) => p.frequency_status = e.status(),
+    if !opts.frequency {
+        return Ok((p, None));
+    }
+    match first_frequencies(robot, pose, &dsm, &kc, &ks) {
+        Ok((f, n)) => {
+            p.first_frequency = f;
+            p.cable_modes_below_platform = n;
+            Ok((p, Some(dsm)))
+        }
+        Err(e) => {
+            p.frequency_status = e.status();
+            Ok((p, None))
         }
     }
-    Ok(p)
+}
+
+/// The sweep of `n` poses as flat row-major columns (NaN where a quantity was not asked for or
+/// failed), `m` cables.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SweepColumns {
+    /// Number of poses.
+    pub n: usize,
+    /// Number of cables.
+    pub m: usize,
+    /// Tensions at the platform, catenary model [N], `(n, m)`.
+    pub tensions: Vec<f64>,
+    /// Tensions at the platform, spring model [N], `(n, m)`.
+    pub tensions_spring: Vec<f64>,
+    /// Unstrained lengths, catenary model [m], `(n, m)`.
+    pub unstrained_lengths: Vec<f64>,
+    /// Catenary minus spring unstrained lengths [m], `(n, m)`.
+    pub length_difference: Vec<f64>,
+    /// Largest Irvine parameter λ² [-], `(n,)`.
+    pub max_lambda2: Vec<f64>,
+    /// Smallest translational stiffness eigenvalue, catenary [N/m], `(n,)`.
+    pub min_translational_stiffness: Vec<f64>,
+    /// Smallest translational stiffness eigenvalue, spring [N/m], `(n,)`.
+    pub min_translational_stiffness_spring: Vec<f64>,
+    /// Smallest rotational stiffness eigenvalue, catenary [N m/rad], `(n,)`.
+    pub min_rotational_stiffness: Vec<f64>,
+    /// Smallest rotational stiffness eigenvalue, spring [N m/rad], `(n,)`.
+    pub min_rotational_stiffness_spring: Vec<f64>,
+    /// Position error norm under the load, catenary [m], `(n,)`.
+    pub pose_error_catenary: Vec<f64>,
+    /// Position error norm under the load, spring [m], `(n,)`.
+    pub pose_error_spring: Vec<f64>,
+    /// Rotation error norm under the load, catenary [rad], `(n,)`.
+    pub rotation_error_catenary: Vec<f64>,
+    /// Rotation error norm under the load, spring [rad], `(n,)`.
+    pub rotation_error_spring: Vec<f64>,
+    /// First natural frequency of the spring model [rad/s], `(n,)`.
+    pub first_omega_spring: Vec<f64>,
+    /// First natural frequency of the sag-static model [rad/s], `(n,)`.
+    pub first_omega_sag_static: Vec<f64>,
+    /// Clamped-cable modes below the sag-static frequency (NaN without frequencies), `(n,)`.
+    pub cable_modes_below_sag_static: Vec<f64>,
+    /// Status of the pose error, `(n,)`.
+    pub pose_error_status: Vec<i32>,
+    /// Status of the frequencies, `(n,)`.
+    pub frequency_status: Vec<i32>,
+    /// Status of the pose (0: its statics solved), `(n,)`.
+    pub status: Vec<i32>,
+    /// Error message of each failed pose (empty when solved), `(n,)`.
+    pub messages: Vec<String>,
+}
+
+/// A sweep: its columns, and the robot DSM of every pose whose frequencies can be searched.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Sweep {
+    /// The per-pose quantities.
+    pub columns: SweepColumns,
+    /// The DSM of each pose (None where the pose failed or frequencies were not asked for).
+    pub dsms: Vec<Option<RobotDsm>>,
+}
+
+/// Sweep `poses` (`(n, 6)` flat, `[x, y, z, rx, ry, rz]`).
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] when `poses` is not `(n, 6)`; per-pose failures are statuses.
+pub fn sweep(
+    robot: &Robot,
+    poses: &[f64],
+    opts: &SweepOptions,
+    parallel: bool,
+) -> Result<Sweep, CdprError> {
+    let n = rows("poses", poses, 6)?;
+    let items = map_indexed(n, parallel, |k| {
+        let pose = Pose::from_slice("pose", &poses[6 * k..6 * k + 6])?;
+        sweep_pose(robot, &pose, opts)
+    });
+    let m = robot.m();
+    let nan = f64::NAN;
+    let per_pose = || vec![nan; n];
+    let per_cable = || vec![nan; n * m];
+    let mut c = SweepColumns {
+        n,
+        m,
+        tensions: per_cable(),
+        tensions_spring: per_cable(),
+        unstrained_lengths: per_cable(),
+        length_difference: per_cable(),
+        max_lambda2: per_pose(),
+        min_translational_stiffness: per_pose(),
+        min_translational_stiffness_spring: per_pose(),
+        min_rotational_stiffness: per_pose(),
+        min_rotational_stiffness_spring: per_pose(),
+        pose_error_catenary: per_pose(),
+        pose_error_spring: per_pose(),
+        rotation_error_catenary: per_pose(),
+        rotation_error_spring: per_pose(),
+        first_omega_spring: per_pose(),
+        first_omega_sag_static: per_pose(),
+        cable_modes_below_sag_static: per_pose(),
+        pose_error_status: vec![Status::Ok.code(); n],
+        frequency_status: vec![Status::Ok.code(); n],
+        status: vec![Status::Ok.code(); n],
+        messages: vec![String::new(); n],
+    };
+    let mut dsms = Vec::with_capacity(n);
+    for (k, item) in items.into_iter().enumerate() {
+        match item {
+            Ok((p, dsm)) => {
+                let cable = k * m..(k + 1) * m;
+                c.tensions[cable.clone()].copy_from_slice(&p.tensions);
+                c.tensions_spring[cable.clone()].copy_from_slice(&p.tensions_spring);
+                c.unstrained_lengths[cable.clone()].copy_from_slice(&p.unstrained_lengths);
+                c.length_difference[cable].copy_from_slice(&p.length_difference);
+                c.max_lambda2[k] = p.max_lambda2;
+                [
+                    c.min_translational_stiffness[k],
+                    c.min_translational_stiffness_spring[k],
+                ] = p.min_translational_stiffness;
+                [
+                    c.min_rotational_stiffness[k],
+                    c.min_rotational_stiffness_spring[k],
+                ] = p.min_rotational_stiffness;
+                [c.pose_error_catenary[k], c.pose_error_spring[k]] = p.pose_error;
+                [c.rotation_error_catenary[k], c.rotation_error_spring[k]] = p.rotation_error;
+                [c.first_omega_spring[k], c.first_omega_sag_static[k]] = p.first_frequency;
+                if opts.frequency && p.frequency_status == Status::Ok {
+                    c.cable_modes_below_sag_static[k] = p.cable_modes_below_platform as f64;
+                }
+                c.pose_error_status[k] = p.pose_error_status.code();
+                c.frequency_status[k] = p.frequency_status.code();
+                dsms.push(dsm);
+            }
+            Err(e) => {
+                c.status[k] = e.status().code();
+                c.messages[k] = e.to_string();
+                dsms.push(None);
+            }
+        }
+    }
+    Ok(Sweep { columns: c, dsms })
+}
+
+impl Sweep {
+    /// Wittrick–Williams counts `(Σ J0, s{K_R})` of pose `items[k]` at `omegas[k]` [rad/s]
+    /// (docs/dynamics.md#wittrick-williams): the batch the frequency search drives.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] for arrays of different lengths, a pose index without a
+    /// DSM (failed, or frequencies not asked for), or a negative or non-finite frequency.
+    pub fn counts(
+        &self,
+        items: &[usize],
+        omegas: &[f64],
+        parallel: bool,
+    ) -> Result<Vec<(u64, u64)>, CdprError> {
+        crate::batch::check_len("omegas", omegas.len(), items.len())?;
+        check_frequencies(omegas)?;
+        let dsms = items
+            .iter()
+            .map(|&k| match self.dsms.get(k) {
+                Some(Some(d)) => Ok(d),
+                _ => Err(CdprError::invalid(
+                    "items",
+                    k as f64,
+                    "no DSM for this pose (it failed, or frequencies were not asked for)",
+                )),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(map_indexed(items.len(), parallel, |k| {
+            dsms[k].count(omegas[k])
+        }))
+    }
 }

@@ -1,8 +1,9 @@
-//! Robot-level checks of the statics and the stiffness (physics notes §6 item 4) on the
+//! Robot-level checks of the statics and the stiffness (docs/references.md#robot-checks) on the
 //! example robots R8 and CoGiRo.
 use cdpr_core::robot::examples::{cogiro, r8};
 use cdpr_core::robot::{Pose, Robot, RobotCable};
-use cdpr_core::statics::{forward, inverse, residual_vector, Load, Model, StaticsOptions};
+use cdpr_core::state::{residual_vector, Load, Model};
+use cdpr_core::statics::{forward, inverse, StaticsOptions};
 use cdpr_core::stiffness::{cartesian, StiffnessModel};
 use cdpr_core::CdprError;
 use nalgebra::{Vector3, Vector6};
@@ -145,7 +146,9 @@ fn infeasible_pose_names_the_bounds() {
     // Far outside the exit-point footprint the suspended robot cannot hold the platform.
     let p = pose(5.0, 0.0, 1.0, 0.0, 0.0, 0.0);
     match inverse(&robot, &p, Model::Catenary, &Load::default(), &opts()) {
-        Err(CdprError::Infeasible { context }) => assert!(context.contains("cable"), "{context}"),
+        Err(CdprError::Infeasible { context, cables }) => {
+            assert!(context.contains("cable") && !cables.is_empty(), "{context}")
+        }
         other => panic!("expected infeasible, got {other:?}"),
     }
     // A tension_min the weight cannot reach on all cables is active on some.

@@ -1,13 +1,13 @@
 //! The elastic catenary (Irvine) model of one heavy, extensible cable.
 //!
-//! Conventions (physics notes §1–2): the cable runs from its exit point A (the origin of its
+//! Conventions (docs/conventions.md#sign-of-the-cable-forces, docs/catenary.md): the cable runs from its exit point A (the origin of its
 //! vertical plane) to the platform attachment B at in-plane coordinates `(x, z)`, `x ≥ 0`
 //! horizontal, `z` vertical (up). `(fx, fz)` is the force applied **by the platform on the cable
 //! at B**, i.e. the tension vector at B. `w` is the weight per unstrained length [N/m], `ea` the
 //! axial rigidity [N], `l0` the unstrained length [m]. The vertical force at A is
 //! `fa = fz - w l0`.
 //!
-//! Every formula is evaluated in the stable forms of §2.3: no catastrophic cancellation for light,
+//! Every formula is evaluated in the stable forms of docs/catenary.md#stable-evaluation: no catastrophic cancellation for light,
 //! taut cables, exact at `w = 0` (the straight elastic spring) and at `fx = 0` (vertical cable).
 
 use crate::error::{check_finite, check_non_negative, check_positive, CdprError};
@@ -395,11 +395,9 @@ pub fn solve_from(
     }
     let Cable { l0, weight: w, ea } = *cable;
     if w == 0.0 && l0 >= chord {
-        return Err(CdprError::Slack {
-            context: format!(
-                "weightless cable with l0 = {l0} m not shorter than the chord {chord} m"
-            ),
-        });
+        return Err(CdprError::slack(format!(
+            "weightless cable with l0 = {l0} m not shorter than the chord {chord} m"
+        )));
     }
     if x == 0.0 {
         return solve_vertical(z, cable);
@@ -493,9 +491,9 @@ fn solve_vertical(z: f64, cable: &Cable) -> Result<Solution, CdprError> {
             if sigma < 0.0 { "B" } else { "A" }
         );
         return if l0 > z.abs() {
-            Err(CdprError::Degenerate { context })
+            Err(CdprError::degenerate(context))
         } else {
-            Err(CdprError::Slack { context })
+            Err(CdprError::slack(context))
         };
     }
     let state = State::new(0.0, fz, cable)?;
@@ -564,7 +562,7 @@ impl CablePlane {
     }
 }
 
-/// 3×3 world-frame restoring stiffness at B [N/m] (`δ(force on cable at B) = K δB`), §2.5:
+/// 3×3 world-frame restoring stiffness at B [N/m] (`δ(force on cable at B) = K δB`), docs/catenary.md#stiffness-at-b:
 /// the inverse of the in-plane flexibility, and the lateral stiffness `fx/x_B` out of plane.
 ///
 /// # Errors
@@ -573,9 +571,7 @@ pub fn stiffness_world(state: &State, plane: &CablePlane) -> Result<Matrix3<f64>
     let kc = state
         .flexibility()
         .try_inverse()
-        .ok_or_else(|| CdprError::Degenerate {
-            context: "singular cable flexibility".into(),
-        })?;
+        .ok_or_else(|| CdprError::degenerate("singular cable flexibility"))?;
     let kloc = Matrix3::new(
         kc[(0, 0)],
         0.0,
@@ -658,7 +654,8 @@ mod tests {
 
     #[test]
     fn reference_endpoints_and_flexibilities() {
-        // physics notes §6 item 5, each value to the digits printed there.
+        // The single-cable reference table of docs/references.md#single-cable-reference-table,
+        // each value to the digits printed there.
         let cases = [
             (
                 100.0,

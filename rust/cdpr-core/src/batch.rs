@@ -1,0 +1,211 @@
+//! Robot statics over many items (poses or load cases): the batch loops and the packing of the
+//! per-item results into flat columns, with a status and NaN for each failed item, so that one
+//! bad item loses nothing else (docs/conventions.md#errors-warnings-and-status-codes).
+//!
+//! Items are independent and evaluated by [`map_indexed`]: results are bit-for-bit identical
+//! whatever the number of threads.
+
+use crate::error::{CdprError, Status};
+use crate::parallel::map_indexed;
+use crate::robot::{Pose, Robot};
+use crate::state::{Load, Model, Statics};
+use crate::statics::{forward, inverse, is_stable, StaticsOptions};
+
+/// One solved item: the statics and whether its equilibrium is stable.
+pub type StaticsItem = Result<(Statics, bool), CdprError>;
+
+/// Per-item statics results as flat row-major columns: `n` items of a robot with `m` cables.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StaticsColumns {
+    /// Number of items.
+    pub n: usize,
+    /// Number of cables.
+    pub m: usize,
+    /// Poses `[x, y, z, rx, ry, rz]` [m, rad], `(n, 6)`.
+    pub pose: Vec<f64>,
+    /// Horizontal force of the platform on each cable at B [N], `(n, m)`.
+    pub fx: Vec<f64>,
+    /// Vertical force of the platform on each cable at B [N], `(n, m)`.
+    pub fz: Vec<f64>,
+    /// Unstrained lengths [m], `(n, m)`.
+    pub unstrained_lengths: Vec<f64>,
+    /// Tensions at the platform [N], `(n, m)`.
+    pub tensions: Vec<f64>,
+    /// Tensions at the exit points [N], `(n, m)`.
+    pub tensions_exit: Vec<f64>,
+    /// Forces of the cables on the platform, world frame [N], `(n, m, 3)`.
+    pub forces: Vec<f64>,
+    /// Cables at `tension_min`, `(n, m)`.
+    pub at_min: Vec<bool>,
+    /// Cables at `tension_max`, `(n, m)`.
+    pub at_max: Vec<bool>,
+    /// Straight cables gone slack, `(n, m)`.
+    pub slack: Vec<bool>,
+    /// Equilibrium residual [N], `(n,)`.
+    pub residual: Vec<f64>,
+    /// Outer iterations, `(n,)`.
+    pub iterations: Vec<i32>,
+    /// Stiffness of the model positive definite, `(n,)`.
+    pub stable: Vec<bool>,
+    /// Status code (0: solved), `(n,)`.
+    pub status: Vec<i32>,
+    /// Error message of each failed item (empty when solved), `(n,)`.
+    pub messages: Vec<String>,
+    /// Cable indices named by each item's error, `(n,)`.
+    pub error_cables: Vec<Vec<usize>>,
+}
+
+impl StaticsColumns {
+    /// Pack per-item results (NaN, `false` and a non-zero status for failed items).
+    #[must_use]
+    pub fn pack(m: usize, items: &[StaticsItem]) -> Self {
+        let n = items.len();
+        let nan = f64::NAN;
+        let mut c = StaticsColumns {
+            n,
+            m,
+            pose: vec![nan; 6 * n],
+            fx: vec![nan; n * m],
+            fz: vec![nan; n * m],
+            unstrained_lengths: vec![nan; n * m],
+            tensions: vec![nan; n * m],
+            tensions_exit: vec![nan; n * m],
+            forces: vec![nan; 3 * n * m],
+            at_min: vec![false; n * m],
+            at_max: vec![false; n * m],
+            slack: vec![false; n * m],
+            residual: vec![nan; n],
+            iterations: vec![0; n],
+            stable: vec![false; n],
+            status: vec![Status::Ok.code(); n],
+            messages: vec![String::new(); n],
+            error_cables: vec![Vec::new(); n],
+        };
+        for (k, item) in items.iter().enumerate() {
+            match item {
+                Ok((st, stable)) => {
+                    c.pose[6 * k..6 * k + 6].copy_from_slice(&st.pose.to_array());
+                    for (i, cs) in st.cables.iter().enumerate() {
+                        let j = k * m + i;
+                        c.fx[j] = cs.fx;
+                        c.fz[j] = cs.fz;
+                        c.unstrained_lengths[j] = cs.l0;
+                        c.tensions[j] = cs.tension_platform;
+                        c.tensions_exit[j] = cs.tension_exit;
+                        c.forces[3 * j..3 * j + 3]
+                            .copy_from_slice(cs.force_on_platform().as_slice());
+                        c.slack[j] = cs.slack;
+                    }
+                    for &i in &st.at_min {
+                        c.at_min[k * m + i] = true;
+                    }
+                    for &i in &st.at_max {
+                        c.at_max[k * m + i] = true;
+                    }
+                    c.residual[k] = st.residual;
+                    c.iterations[k] = i32::try_from(st.iterations).unwrap_or(i32::MAX);
+                    c.stable[k] = *stable;
+                }
+                Err(e) => {
+                    c.status[k] = e.status().code();
+                    if let CdprError::NotConverged {
+                        iterations,
+                        residual,
+                        ..
+                    } = e
+                    {
+                        c.iterations[k] = i32::try_from(*iterations).unwrap_or(i32::MAX);
+                        c.residual[k] = *residual;
+                    }
+                    c.messages[k] = e.to_string();
+                    c.error_cables[k] = e.cables().to_vec();
+                }
+            }
+        }
+        c
+    }
+}
+
+/// Check that a flat array holds `n` rows of `width` numbers; returns `n`.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] naming `field`.
+pub fn rows(field: &str, values: &[f64], width: usize) -> Result<usize, CdprError> {
+    if width == 0 || values.len() % width != 0 {
+        return Err(CdprError::invalid(
+            field,
+            values.len() as f64,
+            format!("expected rows of {width} numbers"),
+        ));
+    }
+    Ok(values.len() / width)
+}
+
+/// Check that a column has `n` entries.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] naming `field`.
+pub fn check_len(field: &str, len: usize, n: usize) -> Result<(), CdprError> {
+    if len == n {
+        Ok(())
+    } else {
+        Err(CdprError::invalid(
+            field,
+            len as f64,
+            format!("expected {n} entries, one per item"),
+        ))
+    }
+}
+
+/// Inverse statics of `n` poses (`poses` `(n, 6)`, `wrenches` `(n, 6)`, `added_mass` `(n,)`),
+/// each item with its stability (`false` where it cannot be evaluated).
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] for inconsistent array lengths; per-item failures are items.
+pub fn inverse_batch(
+    robot: &Robot,
+    poses: &[f64],
+    wrenches: &[f64],
+    added_mass: &[f64],
+    model: Model,
+    opts: &StaticsOptions,
+    parallel: bool,
+) -> Result<Vec<StaticsItem>, CdprError> {
+    let n = rows("poses", poses, 6)?;
+    check_len("wrench", rows("wrench", wrenches, 6)?, n)?;
+    check_len("added_mass", added_mass.len(), n)?;
+    Ok(map_indexed(n, parallel, |k| {
+        let pose = Pose::from_slice("pose", &poses[6 * k..6 * k + 6])?;
+        let load = Load::from_slice(&wrenches[6 * k..6 * k + 6], added_mass[k])?;
+        let st = inverse(robot, &pose, model, &load, opts)?;
+        let stable = is_stable(robot, &st).unwrap_or(false);
+        Ok((st, stable))
+    }))
+}
+
+/// Forward statics of unstrained lengths `l0` `(m,)` under `n` loads (`wrenches` `(n, 6)`,
+/// `added_mass` `(n,)`), each from `initial`.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] for inconsistent array lengths; per-item failures are items.
+#[allow(clippy::too_many_arguments)]
+pub fn forward_batch(
+    robot: &Robot,
+    l0: &[f64],
+    wrenches: &[f64],
+    added_mass: &[f64],
+    initial: &Pose,
+    model: Model,
+    opts: &StaticsOptions,
+    parallel: bool,
+) -> Result<Vec<StaticsItem>, CdprError> {
+    let n = rows("wrench", wrenches, 6)?;
+    check_len("added_mass", added_mass.len(), n)?;
+    check_len("unstrained_lengths", l0.len(), robot.m())?;
+    Ok(map_indexed(n, parallel, |k| {
+        let load = Load::from_slice(&wrenches[6 * k..6 * k + 6], added_mass[k])?;
+        let st = forward(robot, l0, model, &load, initial, opts)?;
+        let stable = is_stable(robot, &st)?;
+        Ok((st, stable))
+    }))
+}
