@@ -183,12 +183,14 @@ impl DsmCable {
     }
 
     /// Undamped frequency parameter ω̄ = ω l √(m/T).
+    #[must_use]
     pub fn omega_bar(&self, omega: f64) -> f64 {
         omega * self.l * (self.mass / self.tension).sqrt()
     }
 
     /// First axial (longitudinal) natural frequency, `(π/l) √(EA/m)` [rad/s]; the DSM neglects
     /// axial inertia, with an error growing like `(ω/ω_ax)²`.
+    #[must_use]
     pub fn axial_frequency(&self) -> f64 {
         if self.mass > 0.0 {
             PI / self.l * (self.ea / self.mass).sqrt()
@@ -217,11 +219,13 @@ impl DsmCable {
     }
 
     /// Undamped clamped–free DSM entries at circular frequency `omega` [rad/s].
+    #[must_use]
     pub fn local(&self, omega: f64) -> CableDsm<f64> {
         self.entries(self.omega_bar(omega), self.ea, self.tension)
     }
 
     /// Damped DSM entries at `omega` (complex).
+    #[must_use]
     pub fn local_damped(&self, omega: f64, damping: &Damping) -> CableDsm<Complex64> {
         let eta = Complex64::new(1.0, damping.loss_factor);
         let t = if damping.tension {
@@ -255,6 +259,7 @@ impl DsmCable {
     /// `(A: e_c, e_n, e_v, B: e_c, e_n, e_v)` (docs/dynamics.md#cable-dsm): the in-plane 4×4 with
     /// `K11 = K33 = −K13 = K_a`, `K12 = K14 = −K_aψ`, `K23 = K34 = K_aψ`, `K22 = K44 = K_ww`,
     /// `K24`, and the out-of-plane string `[[K_vv, −(T/l) ω̄/sin ω̄], [·, K_vv]]`.
+    #[must_use]
     pub fn free_free(&self, omega: f64) -> nalgebra::Matrix6<f64> {
         let e = self.local(omega);
         let x = self.omega_bar(omega);
@@ -365,6 +370,7 @@ impl RobotDsm {
     }
 
     /// Platform degrees of freedom.
+    #[must_use]
     pub fn dof(&self) -> usize {
         if self.rigid {
             6
@@ -380,31 +386,41 @@ impl RobotDsm {
         omega: f64,
         blocks: &[Matrix3<T>],
     ) -> DMatrix<T> {
-        assemble(self.rigid, blocks, &self.levers, &self.k_geo)
-            - self.mass.map(T::from_real) * T::from_real(omega * omega)
+        self.assemble_iter(omega, blocks.iter().copied())
+    }
+
+    /// [`RobotDsm::assemble`] from blocks produced on the fly (no intermediate vector).
+    fn assemble_iter<T: ComplexField<RealField = f64> + Copy>(
+        &self,
+        omega: f64,
+        blocks: impl Iterator<Item = Matrix3<T>>,
+    ) -> DMatrix<T> {
+        let mut k = assemble(self.rigid, blocks.zip(&self.levers), &self.k_geo);
+        let w2 = omega * omega;
+        for (kij, mij) in k.iter_mut().zip(self.mass.iter()) {
+            *kij -= T::from_real(mij * w2);
+        }
+        k
     }
 
     /// Undamped robot DSM at `omega` [rad/s] (real symmetric at equilibrium).
+    #[must_use]
     pub fn matrix(&self, omega: f64) -> DMatrix<f64> {
-        let blocks: Vec<Matrix3<f64>> = self
-            .cables
-            .iter()
-            .map(|c| c.world(&c.local(omega)))
-            .collect();
-        self.assemble(omega, &blocks)
+        self.assemble_iter(omega, self.cables.iter().map(|c| c.world(&c.local(omega))))
     }
 
     /// Damped (complex) robot DSM at `omega` [rad/s].
+    #[must_use]
     pub fn matrix_damped(&self, omega: f64, damping: &Damping) -> DMatrix<Complex64> {
-        let blocks: Vec<Matrix3<Complex64>> = self
+        let blocks = self
             .cables
             .iter()
-            .map(|c| c.world(&c.local_damped(omega, damping)))
-            .collect();
-        self.assemble(omega, &blocks)
+            .map(|c| c.world(&c.local_damped(omega, damping)));
+        self.assemble_iter(omega, blocks)
     }
 
     /// `(log |det K_R|, arg det K_R)` of the damped robot DSM (no overflow, unlike det).
+    #[must_use]
     pub fn slogdet(&self, omega: f64, damping: &Damping) -> (f64, f64) {
         let lu = self.matrix_damped(omega, damping).lu();
         let u = lu.u();
@@ -482,6 +498,27 @@ pub fn check_frequencies(omegas: &[f64]) -> Result<(), CdprError> {
             "frequencies must be finite and >= 0",
         )),
         None => Ok(()),
+    }
+}
+
+/// Wittrick–Williams counts at many frequencies, as two columns (docs/dynamics.md#wittrick-williams).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct CountColumns {
+    /// `Σ J0ᵢ`: clamped-cable natural frequencies below each frequency.
+    pub j0: Vec<i64>,
+    /// `s{K_R}`: negative eigenvalues of the undamped robot DSM at each frequency.
+    pub negative: Vec<i64>,
+}
+
+impl CountColumns {
+    /// Split `(Σ J0, s{K_R})` pairs into columns (counts saturate at `i64::MAX`).
+    #[must_use]
+    pub fn from_pairs(pairs: &[(u64, u64)]) -> Self {
+        let int = |v: u64| i64::try_from(v).unwrap_or(i64::MAX);
+        CountColumns {
+            j0: pairs.iter().map(|p| int(p.0)).collect(),
+            negative: pairs.iter().map(|p| int(p.1)).collect(),
+        }
     }
 }
 
@@ -575,16 +612,17 @@ impl DsmModel {
         omegas: &[f64],
         fe: bool,
         parallel: bool,
-    ) -> Result<Vec<(u64, u64)>, CdprError> {
+    ) -> Result<CountColumns, CdprError> {
         check_frequencies(omegas)?;
         let chains = self.chains(fe)?;
-        Ok(map_indexed(omegas.len(), parallel, |k| match chains {
+        let pairs = map_indexed(omegas.len(), parallel, |k| match chains {
             Some(ch) => {
                 let (m, j0) = self.dsm.fe_matrix(ch, omegas[k]);
                 (j0, negative_count(&m))
             }
             None => self.dsm.count(omegas[k]),
-        }))
+        });
+        Ok(CountColumns::from_pairs(&pairs))
     }
 
     /// Undamped robot DSM (real, symmetrised) at each frequency, `(n, dof, dof)` row-major.
@@ -645,7 +683,8 @@ impl DsmModel {
         Ok(out)
     }
 
-    /// `(log |det K_R|, arg det K_R)` of the damped robot DSM at each frequency.
+    /// `(log |det K_R|, arg det K_R)` of the damped robot DSM at each frequency, as two
+    /// columns.
     ///
     /// # Errors
     /// [`CdprError::InvalidInput`] for a bad frequency or damping.
@@ -654,12 +693,14 @@ impl DsmModel {
         omegas: &[f64],
         damping: &Damping,
         parallel: bool,
-    ) -> Result<Vec<(f64, f64)>, CdprError> {
+    ) -> Result<(Vec<f64>, Vec<f64>), CdprError> {
         check_frequencies(omegas)?;
         damping.check()?;
         Ok(map_indexed(omegas.len(), parallel, |k| {
             self.dsm.slogdet(omegas[k], damping)
-        }))
+        })
+        .into_iter()
+        .unzip())
     }
 
     /// World-frame undamped 3×3 cable blocks at each frequency, `(n, m, 3, 3)` row-major
@@ -711,25 +752,50 @@ impl DsmModel {
 
 /// Number of negative eigenvalues of the symmetric part of `a` (Sylvester inertia by a
 /// Bunch–Parlett symmetric-pivoting LDLᵀ, with 1×1 and 2×2 pivots).
+#[must_use]
 pub fn negative_count(a: &DMatrix<f64>) -> u64 {
     let n = a.nrows();
-    let mut m = (a + a.transpose()) * 0.5;
-    let mut idx: Vec<usize> = (0..n).collect();
+    // Platform matrices are at most 6×6: work on the stack; larger ones on the heap.
+    const SMALL: usize = 6;
+    let (mut stack_m, mut stack_idx) = ([0.0; SMALL * SMALL], [0usize; SMALL]);
+    let (mut heap_m, mut heap_idx) = (Vec::new(), Vec::new());
+    let (m, idx) = if n <= SMALL {
+        (&mut stack_m[..n * n], &mut stack_idx[..n])
+    } else {
+        heap_m.resize(n * n, 0.0);
+        heap_idx.resize(n, 0);
+        (&mut heap_m[..], &mut heap_idx[..])
+    };
+    for i in 0..n {
+        for j in 0..n {
+            m[i * n + j] = 0.5 * (a[(i, j)] + a[(j, i)]);
+        }
+        idx[i] = i;
+    }
+    negatives_in_place(m, n, idx)
+}
+
+/// The Bunch–Parlett elimination of [`negative_count`] on a symmetric row-major `n × n`
+/// matrix `m` (overwritten), with `idx` the rows still to eliminate (initially `0..n`).
+fn negatives_in_place(m: &mut [f64], n: usize, idx: &mut [usize]) -> u64 {
+    let at = |i: usize, j: usize| i * n + j;
+    let mut len = idx.len();
     let mut neg = 0;
     let alpha = (1.0 + 17f64.sqrt()) / 8.0;
-    while !idx.is_empty() {
-        let (mut pd, mut dmax) = (idx[0], -1.0);
-        for &i in &idx {
-            if m[(i, i)].abs() > dmax {
-                dmax = m[(i, i)].abs();
+    while len > 0 {
+        let live = &idx[..len];
+        let (mut pd, mut dmax) = (live[0], -1.0);
+        for &i in live {
+            if m[at(i, i)].abs() > dmax {
+                dmax = m[at(i, i)].abs();
                 pd = i;
             }
         }
-        let (mut po, mut omax) = ((idx[0], idx[0]), 0.0);
-        for (a_, &i) in idx.iter().enumerate() {
-            for &j in &idx[a_ + 1..] {
-                if m[(i, j)].abs() > omax {
-                    omax = m[(i, j)].abs();
+        let (mut po, mut omax) = ((live[0], live[0]), 0.0);
+        for (a_, &i) in live.iter().enumerate() {
+            for &j in &live[a_ + 1..] {
+                if m[at(i, j)].abs() > omax {
+                    omax = m[at(i, j)].abs();
                     po = (i, j);
                 }
             }
@@ -739,36 +805,50 @@ pub fn negative_count(a: &DMatrix<f64>) -> u64 {
         }
         if dmax >= alpha * omax {
             let p = pd;
-            let d = m[(p, p)];
+            let d = m[at(p, p)];
             if d < 0.0 {
                 neg += 1;
             }
-            idx.retain(|&k| k != p);
-            for &i in &idx {
-                let lij = m[(i, p)] / d;
-                for &j in &idx {
-                    m[(i, j)] -= lij * m[(p, j)];
+            len = retain(idx, len, |k| k != p);
+            let live = &idx[..len];
+            for &i in live {
+                let lij = m[at(i, p)] / d;
+                for &j in live {
+                    m[at(i, j)] -= lij * m[at(p, j)];
                 }
             }
         } else {
             let (p, q) = po;
             // det < 0: one negative and one positive eigenvalue.
             neg += 1;
-            let (app, apq, aqq) = (m[(p, p)], m[(p, q)], m[(q, q)]);
+            let (app, apq, aqq) = (m[at(p, p)], m[at(p, q)], m[at(q, q)]);
             let det = app * aqq - apq * apq;
-            idx.retain(|&k| k != p && k != q);
-            for &i in &idx {
-                let (aip, aiq) = (m[(i, p)], m[(i, q)]);
+            len = retain(idx, len, |k| k != p && k != q);
+            let live = &idx[..len];
+            for &i in live {
+                let (aip, aiq) = (m[at(i, p)], m[at(i, q)]);
                 // row i of A_{i,[p q]} inv(E)
                 let l1 = (aip * aqq - aiq * apq) / det;
                 let l2 = (aiq * app - aip * apq) / det;
-                for &j in &idx {
-                    m[(i, j)] -= l1 * m[(p, j)] + l2 * m[(q, j)];
+                for &j in live {
+                    m[at(i, j)] -= l1 * m[at(p, j)] + l2 * m[at(q, j)];
                 }
             }
         }
     }
     neg
+}
+
+/// Keep the entries of `idx[..len]` for which `keep` holds, in order; returns the new length.
+fn retain(idx: &mut [usize], len: usize, keep: impl Fn(usize) -> bool) -> usize {
+    let mut out = 0;
+    for r in 0..len {
+        if keep(idx[r]) {
+            idx[out] = idx[r];
+            out += 1;
+        }
+    }
+    out
 }
 
 #[cfg(test)]

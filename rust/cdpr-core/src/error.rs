@@ -22,6 +22,7 @@ pub enum Status {
 
 impl Status {
     /// The status as stored in batch output arrays.
+    #[must_use]
     pub fn code(self) -> i32 {
         self as i32
     }
@@ -118,6 +119,7 @@ impl CdprError {
     }
 
     /// The cable indices this error is about (empty when none is known).
+    #[must_use]
     pub fn cables(&self) -> &[usize] {
         match self {
             CdprError::Slack { cables, .. }
@@ -130,6 +132,7 @@ impl CdprError {
     /// The same error located at cable `index`, called `label` in messages (e.g.
     /// `"cable 'NE'"`): input fields get the prefix `cables[index].`, other errors the label
     /// and the index as data.
+    #[must_use]
     pub fn in_cable(self, index: usize, label: &str) -> Self {
         match self {
             CdprError::InvalidInput {
@@ -184,6 +187,7 @@ impl CdprError {
     }
 
     /// The batch status code of this error.
+    #[must_use]
     pub fn status(&self) -> Status {
         match self {
             CdprError::InvalidInput { .. } => Status::InvalidInput,
@@ -195,6 +199,7 @@ impl CdprError {
     }
 
     /// Prefix the field name (e.g. `"cables[3]."`), for errors raised inside a larger model.
+    #[must_use]
     pub fn in_field(self, prefix: &str) -> Self {
         match self {
             CdprError::InvalidInput {
@@ -212,6 +217,9 @@ impl CdprError {
 }
 
 /// Check that `value` is finite, naming `field` otherwise.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] naming `field` when `value` is not finite.
 pub fn check_finite(field: &str, value: f64) -> Result<f64, CdprError> {
     if value.is_finite() {
         Ok(value)
@@ -221,6 +229,9 @@ pub fn check_finite(field: &str, value: f64) -> Result<f64, CdprError> {
 }
 
 /// Check that `value` is finite and strictly positive.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] naming `field` when `value` is not finite and strictly positive.
 pub fn check_positive(field: &str, value: f64) -> Result<f64, CdprError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
@@ -230,6 +241,9 @@ pub fn check_positive(field: &str, value: f64) -> Result<f64, CdprError> {
 }
 
 /// Check that `value` is finite and non-negative.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] naming `field` when `value` is not finite and non-negative.
 pub fn check_non_negative(field: &str, value: f64) -> Result<f64, CdprError> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)

@@ -68,6 +68,7 @@ impl FeCable {
 
     /// Condensed 3×3 dynamic stiffness at B (world frame) and the number of natural frequencies
     /// of the chain with both ends clamped below `omega`.
+    #[must_use]
     pub fn condensed(&self, omega: f64) -> (Matrix3<f64>, u64) {
         let w2 = omega * omega;
         let n = self.k.len();

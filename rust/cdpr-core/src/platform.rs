@@ -33,15 +33,14 @@ pub fn geometric_stiffness<'a>(
 /// levers `r_i`: `dof × dof` with `dof = 6` for a rigid platform (translation, rotation) and 3
 /// for a point platform (translation only; levers and `K_geo` are then unused).
 #[must_use]
-pub fn assemble<T: ComplexField<RealField = f64> + Copy>(
+pub fn assemble<'a, T: ComplexField<RealField = f64> + Copy>(
     rigid: bool,
-    blocks: &[Matrix3<T>],
-    levers: &[Vector3<f64>],
+    blocks_and_levers: impl IntoIterator<Item = (Matrix3<T>, &'a Vector3<f64>)>,
     k_geo: &Matrix3<f64>,
 ) -> DMatrix<T> {
     let n = if rigid { 6 } else { 3 };
     let mut k = DMatrix::<T>::zeros(n, n);
-    for (kb, r) in blocks.iter().zip(levers) {
+    for (kb, r) in blocks_and_levers {
         let mut b00 = k.fixed_view_mut::<3, 3>(0, 0);
         b00 += kb;
         if rigid {

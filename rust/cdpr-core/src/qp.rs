@@ -202,7 +202,11 @@ pub fn min_norm(
                 u.push(up);
                 break;
             }
-            let k = drop.expect("t1 finite implies a constraint to drop");
+            // t1 < t2 makes t1 finite, which only a constraint to drop does; an error rather
+            // than a panic should that invariant ever break.
+            let Some(k) = drop else {
+                return Err(QpError::IterationLimit);
+            };
             active.remove(k);
             u.remove(k);
         }

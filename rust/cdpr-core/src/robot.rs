@@ -173,11 +173,13 @@ impl Robot {
     }
 
     /// The cable names (the indices as text unless given by [`Robot::with_names`]).
+    #[must_use]
     pub fn cable_names(&self) -> &[String] {
         &self.names
     }
 
     /// `cable 'NAME'`: how messages refer to cable `i`.
+    #[must_use]
     pub fn cable_label(&self, i: usize) -> String {
         match self.names.get(i) {
             Some(name) => format!("cable '{name}'"),
@@ -186,26 +188,31 @@ impl Robot {
     }
 
     /// The cables.
+    #[must_use]
     pub fn cables(&self) -> &[RobotCable] {
         &self.cables
     }
 
     /// The platform.
+    #[must_use]
     pub fn platform(&self) -> &Platform {
         &self.platform
     }
 
     /// Gravity [m/s²], along −z.
+    #[must_use]
     pub fn gravity(&self) -> f64 {
         self.gravity
     }
 
     /// Number of cables.
+    #[must_use]
     pub fn m(&self) -> usize {
         self.cables.len()
     }
 
     /// Degrees of freedom of the platform (6 or 3).
+    #[must_use]
     pub fn dof(&self) -> usize {
         if self.platform.rigid {
             6
@@ -231,11 +238,13 @@ impl Robot {
 }
 
 /// Rotation from a rotation vector (exact for all angles, stable near zero).
+#[must_use]
 pub fn exp_so3(phi: &Vector3<f64>) -> Rotation3<f64> {
     UnitQuaternion::from_scaled_axis(*phi).to_rotation_matrix()
 }
 
 /// Rotation vector of a rotation (via the quaternion and `atan2`: stable near 0 and π).
+#[must_use]
 pub fn log_so3(r: &Rotation3<f64>) -> Vector3<f64> {
     let q = UnitQuaternion::from_rotation_matrix(r);
     let (w, v) = (q.w, q.imag());
@@ -300,17 +309,20 @@ impl Pose {
     }
 
     /// `[x, y, z, rx, ry, rz]`: position [m] and rotation vector [rad].
+    #[must_use]
     pub fn to_array(&self) -> [f64; 6] {
         let (p, r) = (self.position, self.rotation_vector());
         [p[0], p[1], p[2], r[0], r[1], r[2]]
     }
 
     /// Rotation vector of the orientation [rad].
+    #[must_use]
     pub fn rotation_vector(&self) -> Vector3<f64> {
         log_so3(&self.rotation)
     }
 
     /// Apply a small increment: `p += dp`, `R ← exp([dθ]×) R` (dθ about world axes).
+    #[must_use]
     pub fn increment(&self, dp: &Vector3<f64>, dtheta: &Vector3<f64>) -> Pose {
         Pose {
             position: self.position + dp,
@@ -319,6 +331,7 @@ impl Pose {
     }
 
     /// Pose error against `nominal`: (position difference, rotation vector of R Rdᵀ).
+    #[must_use]
     pub fn error(&self, nominal: &Pose) -> Vector6<f64> {
         let dp = self.position - nominal.position;
         let dr = log_so3(&(self.rotation * nominal.rotation.inverse()));
@@ -327,6 +340,7 @@ impl Pose {
 }
 
 /// Skew-symmetric matrix `[v]×` (`[v]× w = v × w`).
+#[must_use]
 pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0)
 }
@@ -341,6 +355,10 @@ pub mod examples {
     }
 
     /// R8 (`examples/r8.toml`) with cable density `rho` [kg/m] (0.1 in the example file).
+    ///
+    /// # Panics
+    /// For a negative or non-finite `rho` (the robot is otherwise a valid constant).
+    #[must_use]
     pub fn r8(rho: f64) -> Robot {
         let a = [
             v(-2.0, -1.8, 3.0),
@@ -385,7 +403,12 @@ pub mod examples {
         Robot::new(cables, platform, 9.81).unwrap()
     }
 
-    /// CoGiRo (`examples/cogiro.toml`; Gouttefarde et al. 2015): steel Ø 4 mm, E = 100 GPa on A = 8.2051e-6 m².
+    /// CoGiRo (`examples/cogiro.toml`; Gouttefarde et al. 2015): steel Ø 4 mm, E = 100 GPa
+    /// on A = 8.2051e-6 m².
+    ///
+    /// # Panics
+    /// Never: the robot is a valid constant.
+    #[must_use]
     pub fn cogiro() -> Robot {
         let a = [
             v(-7.1775, -5.4361, 5.3911),

@@ -113,6 +113,7 @@ pub struct CableStatics {
 
 impl CableStatics {
     /// World-frame force applied by the cable **on the platform** [N].
+    #[must_use]
     pub fn force_on_platform(&self) -> Vector3<f64> {
         -self.plane.to_world(self.fx, self.fz)
     }
@@ -130,6 +131,7 @@ impl CableStatics {
     }
 
     /// Unit chord direction from A to B.
+    #[must_use]
     pub fn chord_direction(&self) -> Vector3<f64> {
         self.plane.to_world(self.plane.x, self.plane.z) / self.chord
     }
@@ -197,11 +199,13 @@ pub(crate) fn residual_norm(robot: &Robot, r: &Vector6<f64>) -> f64 {
 }
 
 /// The gravity force (with the added mass) and world COM lever of a statics result.
+#[must_use]
 pub fn gravity_of(robot: &Robot, st: &Statics) -> (Vector3<f64>, Vector3<f64>) {
     gravity(robot, &st.pose, &st.load)
 }
 
 /// Equilibrium residual vector (force, moment about p) of a statics result.
+#[must_use]
 pub fn residual_vector(robot: &Robot, st: &Statics) -> Vector6<f64> {
     wrench_residual(&st.cables, &external_wrench(robot, &st.pose, &st.load))
 }

@@ -100,5 +100,5 @@ pub fn cartesian(
         fg
     };
     let k_geo = geometric_stiffness(forces.iter().zip(&levers), &f_ext, &c);
-    Ok(assemble(rigid, &blocks, &levers, &k_geo))
+    Ok(assemble(rigid, blocks.into_iter().zip(&levers), &k_geo))
 }

@@ -9,7 +9,7 @@
 //! over poses.
 
 use crate::batch::rows;
-use crate::dsm::{check_frequencies, RobotDsm};
+use crate::dsm::{check_frequencies, CountColumns, RobotDsm};
 use crate::error::{CdprError, Status};
 use crate::parallel::map_indexed;
 use crate::platform::platform_mass;
@@ -344,29 +344,31 @@ impl Sweep {
     /// (docs/dynamics.md#wittrick-williams): the batch the frequency search drives.
     ///
     /// # Errors
-    /// [`CdprError::InvalidInput`] for arrays of different lengths, a pose index without a
-    /// DSM (failed, or frequencies not asked for), or a negative or non-finite frequency.
+    /// [`CdprError::InvalidInput`] for arrays of different lengths, a pose index out of range
+    /// or without a DSM (failed, or frequencies not asked for), or a negative or non-finite
+    /// frequency.
     pub fn counts(
         &self,
-        items: &[usize],
+        items: &[i64],
         omegas: &[f64],
         parallel: bool,
-    ) -> Result<Vec<(u64, u64)>, CdprError> {
+    ) -> Result<CountColumns, CdprError> {
         crate::batch::check_len("omegas", omegas.len(), items.len())?;
         check_frequencies(omegas)?;
         let dsms = items
             .iter()
-            .map(|&k| match self.dsms.get(k) {
-                Some(Some(d)) => Ok(d),
-                _ => Err(CdprError::invalid(
-                    "items",
-                    k as f64,
-                    "no DSM for this pose (it failed, or frequencies were not asked for)",
-                )),
-            })
+            .map(
+                |&k| match usize::try_from(k).ok().and_then(|k| self.dsms.get(k)) {
+                    Some(Some(d)) => Ok(d),
+                    _ => Err(CdprError::invalid(
+                        "items",
+                        k as f64,
+                        "no DSM for this pose (it failed, or frequencies were not asked for)",
+                    )),
+                },
+            )
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(map_indexed(items.len(), parallel, |k| {
-            dsms[k].count(omegas[k])
-        }))
+        let pairs = map_indexed(items.len(), parallel, |k| dsms[k].count(omegas[k]));
+        Ok(CountColumns::from_pairs(&pairs))
     }
 }

@@ -1,151 +1,75 @@
 //! Binding of the robot dynamic-stiffness model (conversion only).
 
-use crate::statics::{load_of, pose_of, PyRobot};
-use crate::{run, to_pyerr};
-use cdpr_core::dsm::{negative_count, platform_mass, Damping, RobotDsm};
-use cdpr_core::fe_chain::FeCable;
-use cdpr_core::parallel::map_indexed;
-use cdpr_core::statics::{from_parts, Model};
-use cdpr_core::CdprError;
-use nalgebra::DMatrix;
+use crate::arrays::{output, Input};
+use crate::error::CoreError;
+use crate::run;
+use crate::statics::PyStatics;
+use cdpr_core::dsm::{CountColumns, Damping, DsmModel};
 use num_complex::Complex64;
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use numpy::{PyArrayDyn, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 /// `(Σ J0, s{K_R})` arrays of a count batch.
-type CountArrays<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>);
+pub(crate) type CountArrays<'py> = (Bound<'py, PyArrayDyn<i64>>, Bound<'py, PyArrayDyn<i64>>);
 
 /// Two float arrays of one batch.
-type FloatPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+type FloatPair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
 
-/// The robot DSM at one catenary statics solution, built once; optionally with FE chains.
+/// The two count columns as int64 arrays.
+pub(crate) fn count_arrays(py: Python<'_>, counts: CountColumns) -> PyResult<CountArrays<'_>> {
+    let n = counts.j0.len();
+    Ok((
+        output(py, counts.j0, &[n])?,
+        output(py, counts.negative, &[n])?,
+    ))
+}
+
+/// The robot DSM at one catenary statics state, built once; optionally with FE chains.
 #[pyclass(frozen, name = "DsmCore", module = "cdpr_fast._core")]
 pub struct PyDsm {
-    dsm: RobotDsm,
-    fe: Option<Vec<FeCable>>,
-}
-
-fn check_omegas(omegas: &[f64]) -> Result<(), CdprError> {
-    for &w in omegas {
-        if !(w.is_finite() && w >= 0.0) {
-            return Err(CdprError::invalid(
-                "omega",
-                w,
-                "frequencies must be finite and >= 0",
-            ));
-        }
-    }
-    Ok(())
-}
-
-fn flat<T: Copy + nalgebra::Scalar>(ms: Vec<DMatrix<T>>) -> Vec<T> {
-    // Row-major (n, dof, dof).
-    ms.into_iter()
-        .flat_map(|m| m.transpose().as_slice().to_vec())
-        .collect()
+    inner: DsmModel,
 }
 
 #[pymethods]
 impl PyDsm {
     #[new]
-    #[pyo3(signature = (robot, pose, fx, fz, unstrained_lengths, wrench, added_mass, *,
-                        elements=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        py: Python<'_>,
-        robot: &PyRobot,
-        pose: PyReadonlyArray1<'_, f64>,
-        fx: PyReadonlyArray1<'_, f64>,
-        fz: PyReadonlyArray1<'_, f64>,
-        unstrained_lengths: PyReadonlyArray1<'_, f64>,
-        wrench: PyReadonlyArray1<'_, f64>,
-        added_mass: f64,
-        elements: Option<usize>,
-    ) -> PyResult<Self> {
-        let r = &robot.inner;
-        let build = || -> Result<PyDsm, CdprError> {
-            let p = pose_of(
-                pose.as_slice()
-                    .map_err(|_| CdprError::invalid("pose", f64::NAN, "not contiguous"))?,
-                0,
-            )?;
-            let load = load_of(wrench.as_slice().unwrap_or(&[]), &[added_mass], 0)?;
-            let st = from_parts(
-                r,
-                &p,
-                fx.as_slice().unwrap_or(&[]),
-                fz.as_slice().unwrap_or(&[]),
-                unstrained_lengths.as_slice().unwrap_or(&[]),
-                Model::Catenary,
-                &load,
-            )?;
-            let dsm = RobotDsm::new(r, &st)?;
-            let fe = match elements {
-                Some(n) => Some(RobotDsm::fe_chains(r, &st, n)?),
-                None => None,
-            };
-            Ok(PyDsm { dsm, fe })
-        };
-        build().map_err(|e| to_pyerr(py, e))
+    #[pyo3(signature = (statics, *, elements=None))]
+    fn new(py: Python<'_>, statics: &PyStatics, elements: Option<usize>) -> PyResult<Self> {
+        let inner = py
+            .detach(|| DsmModel::new(&statics.robot, &statics.statics, elements))
+            .map_err(CoreError)?;
+        Ok(PyDsm { inner })
     }
 
     /// Platform degrees of freedom.
     #[getter]
     fn dof(&self) -> usize {
-        self.dsm.dof()
+        self.inner.dsm.dof()
     }
 
-    /// Platform mass matrix about the reference point, `(dof, dof)` flat.
-    fn mass_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        flat(vec![self.dsm.mass.clone()]).into_pyarray(py)
+    /// Platform mass matrix about the reference point, `(dof, dof)`.
+    fn mass_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.inner.dsm.dof();
+        output(py, self.inner.mass_matrix(), &[n, n])
     }
 
     /// Per-cable chord-frame parameters.
     fn cable_parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.inner.cable_parameters();
+        let m = c.lambda2.len();
         let d = PyDict::new(py);
-        let c = &self.dsm.cables;
-        d.set_item(
-            "lambda2",
-            c.iter()
-                .map(|k| k.lambda2)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "tension",
-            c.iter()
-                .map(|k| k.tension)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "chord",
-            c.iter().map(|k| k.l).collect::<Vec<_>>().into_pyarray(py),
-        )?;
-        d.set_item(
-            "effective_length",
-            c.iter().map(|k| k.le).collect::<Vec<_>>().into_pyarray(py),
-        )?;
-        d.set_item(
-            "axial_frequency",
-            c.iter()
-                .map(|k| k.axial_frequency())
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "frame",
-            c.iter()
-                .flat_map(|k| k.frame.transpose().as_slice().to_vec())
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
+        d.set_item("lambda2", output(py, c.lambda2, &[m])?)?;
+        d.set_item("tension", output(py, c.tension, &[m])?)?;
+        d.set_item("chord", output(py, c.chord, &[m])?)?;
+        d.set_item("effective_length", output(py, c.effective_length, &[m])?)?;
+        d.set_item("axial_frequency", output(py, c.axial_frequency, &[m])?)?;
+        d.set_item("frame", output(py, c.frame, &[m, 3, 3])?)?;
         Ok(d)
     }
 
-    /// Wittrick–Williams counts at many frequencies: `(j0 (n,), s (n,))`, analytic DSM or
-    /// (`fe=True`) FE chains.
+    /// Wittrick–Williams counts at many frequencies [rad/s]: `(j0 (n,), s (n,))`, analytic DSM
+    /// or (`fe=True`) FE chains.
     #[pyo3(signature = (omegas, *, fe=false, parallel=true))]
     fn counts<'py>(
         &self,
@@ -154,26 +78,13 @@ impl PyDsm {
         fe: bool,
         parallel: bool,
     ) -> PyResult<CountArrays<'py>> {
-        let w = omegas.as_slice()?;
-        check_omegas(w).map_err(|e| to_pyerr(py, e))?;
-        let chains = self.chains(py, fe)?;
-        let items = run(py, None, || {
-            map_indexed(w.len(), parallel, |k| match chains {
-                Some(ch) => {
-                    let (m, j0) = self.dsm.fe_matrix(ch, w[k]);
-                    (j0 as i64, negative_count(&m) as i64)
-                }
-                None => {
-                    let (j0, s) = self.dsm.count(w[k]);
-                    (j0 as i64, s as i64)
-                }
-            })
-        })?;
-        let (j0, s): (Vec<i64>, Vec<i64>) = items.into_iter().unzip();
-        Ok((j0.into_pyarray(py), s.into_pyarray(py)))
+        let w = Input::new("omegas", &omegas, &[None])?;
+        let w = w.slice()?;
+        let counts = run(py, None, || self.inner.counts(w, fe, parallel))?.map_err(CoreError)?;
+        count_arrays(py, counts)
     }
 
-    /// Undamped (real, symmetrised) robot DSM at many frequencies, `(n, dof, dof)` flat.
+    /// Undamped (real, symmetrised) robot DSM at many frequencies, `(n, dof, dof)`.
     #[pyo3(signature = (omegas, *, fe=false, parallel=true))]
     fn undamped<'py>(
         &self,
@@ -181,24 +92,16 @@ impl PyDsm {
         omegas: PyReadonlyArray1<'py, f64>,
         fe: bool,
         parallel: bool,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let w = omegas.as_slice()?;
-        check_omegas(w).map_err(|e| to_pyerr(py, e))?;
-        let chains = self.chains(py, fe)?;
-        let ms = run(py, None, || {
-            map_indexed(w.len(), parallel, |k| {
-                let m = match chains {
-                    Some(ch) => self.dsm.fe_matrix(ch, w[k]).0,
-                    None => self.dsm.matrix(w[k]),
-                };
-                (&m + m.transpose()) * 0.5
-            })
-        })?;
-        Ok(flat(ms).into_pyarray(py))
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let w = Input::new("omegas", &omegas, &[None])?;
+        let w = w.slice()?;
+        let out = run(py, None, || self.inner.undamped(w, fe, parallel))?.map_err(CoreError)?;
+        let n = self.inner.dsm.dof();
+        output(py, out, &[w.len(), n, n])
     }
 
-    /// Damped (complex) robot DSM at many frequencies, `(n, dof, dof)` flat; with
-    /// `inverse=True` the receptance `K_R⁻¹` instead (NaN where singular).
+    /// Damped (complex) robot DSM at many frequencies, `(n, dof, dof)`; with `inverse=True`
+    /// the receptance `K_R⁻¹` instead (NaN where singular).
     #[pyo3(signature = (omegas, *, loss_factor=0.0, damp_tension=false, viscous=0.0,
                         inverse=false, parallel=true))]
     #[allow(clippy::too_many_arguments)]
@@ -211,36 +114,20 @@ impl PyDsm {
         viscous: f64,
         inverse: bool,
         parallel: bool,
-    ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
-        let w = omegas.as_slice()?;
-        check_omegas(w).map_err(|e| to_pyerr(py, e))?;
-        for (name, v) in [("damping", loss_factor), ("viscous", viscous)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(to_pyerr(
-                    py,
-                    CdprError::invalid(name, v, "must be finite and >= 0"),
-                ));
-            }
-        }
+    ) -> PyResult<Bound<'py, PyArrayDyn<Complex64>>> {
+        let w = Input::new("omegas", &omegas, &[None])?;
+        let w = w.slice()?;
         let damping = Damping {
             loss_factor,
             tension: damp_tension,
             viscous,
         };
-        let n = self.dsm.dof();
-        let ms = run(py, None, || {
-            map_indexed(w.len(), parallel, |k| {
-                let m = self.dsm.matrix_damped(w[k], &damping);
-                if inverse {
-                    m.try_inverse().unwrap_or_else(|| {
-                        DMatrix::from_element(n, n, Complex64::new(f64::NAN, f64::NAN))
-                    })
-                } else {
-                    m
-                }
-            })
-        })?;
-        Ok(flat(ms).into_pyarray(py))
+        let out = run(py, None, || {
+            self.inner.damped(w, &damping, inverse, parallel)
+        })?
+        .map_err(CoreError)?;
+        let n = self.inner.dsm.dof();
+        output(py, out, &[w.len(), n, n])
     }
 
     /// `(log |det K_R|, arg det K_R)` of the damped robot DSM at many frequencies.
@@ -253,83 +140,28 @@ impl PyDsm {
         damp_tension: bool,
         viscous: f64,
     ) -> PyResult<FloatPair<'py>> {
-        let w = omegas.as_slice()?;
-        check_omegas(w).map_err(|e| to_pyerr(py, e))?;
+        let w = Input::new("omegas", &omegas, &[None])?;
+        let w = w.slice()?;
         let damping = Damping {
             loss_factor,
             tension: damp_tension,
             viscous,
         };
-        let items = run(py, None, || {
-            map_indexed(w.len(), true, |k| self.dsm.slogdet(w[k], &damping))
-        })?;
-        let (a, b): (Vec<f64>, Vec<f64>) = items.into_iter().unzip();
-        Ok((a.into_pyarray(py), b.into_pyarray(py)))
+        let (a, b) = run(py, None, || self.inner.slogdet(w, &damping, true))?.map_err(CoreError)?;
+        Ok((output(py, a, &[w.len()])?, output(py, b, &[w.len()])?))
     }
 
-    /// World-frame undamped 3×3 cable blocks at many frequencies, `(n, m, 3, 3)` flat.
+    /// World-frame undamped 3×3 cable blocks at many frequencies, `(n, m, 3, 3)`.
     #[pyo3(signature = (omegas, *, fe=false))]
     fn cable_blocks<'py>(
         &self,
         py: Python<'py>,
         omegas: PyReadonlyArray1<'py, f64>,
         fe: bool,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let w = omegas.as_slice()?;
-        check_omegas(w).map_err(|e| to_pyerr(py, e))?;
-        let chains = self.chains(py, fe)?;
-        let mut out = Vec::with_capacity(w.len() * self.dsm.cables.len() * 9);
-        for &om in w {
-            for (i, c) in self.dsm.cables.iter().enumerate() {
-                let b = match chains {
-                    Some(ch) => ch[i].condensed(om).0,
-                    None => c.world(&c.local(om)),
-                };
-                out.extend(b.transpose().iter().copied());
-            }
-        }
-        Ok(out.into_pyarray(py))
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let w = Input::new("omegas", &omegas, &[None])?;
+        let w = w.slice()?;
+        let out = run(py, None, || self.inner.cable_blocks(w, fe))?.map_err(CoreError)?;
+        output(py, out, &[w.len(), self.inner.dsm.cables.len(), 3, 3])
     }
-
-    /// Per-cable clamped counts J0ᵢ at many frequencies, `(n, m)` flat (analytic DSM).
-    fn cable_counts<'py>(
-        &self,
-        py: Python<'py>,
-        omegas: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyArray1<i64>>> {
-        let w = omegas.as_slice()?;
-        check_omegas(w).map_err(|e| to_pyerr(py, e))?;
-        let out: Vec<i64> = w
-            .iter()
-            .flat_map(|&om| self.dsm.cables.iter().map(move |c| c.j0(om) as i64))
-            .collect();
-        Ok(out.into_pyarray(py))
-    }
-}
-
-impl PyDsm {
-    fn chains<'a>(&'a self, py: Python<'_>, fe: bool) -> PyResult<Option<&'a Vec<FeCable>>> {
-        if !fe {
-            return Ok(None);
-        }
-        match &self.fe {
-            Some(ch) => Ok(Some(ch)),
-            None => Err(to_pyerr(
-                py,
-                CdprError::invalid("elements", f64::NAN, "this DSM was built without FE chains"),
-            )),
-        }
-    }
-}
-
-/// Platform mass matrix about the reference point at a pose, `(dof, dof)` flat.
-#[pyfunction]
-pub fn platform_mass_matrix<'py>(
-    py: Python<'py>,
-    robot: &PyRobot,
-    pose: PyReadonlyArray1<'py, f64>,
-    added_mass: f64,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let p = pose_of(pose.as_slice()?, 0).map_err(|e| to_pyerr(py, e))?;
-    Ok(flat(vec![platform_mass(&robot.inner, &p, added_mass)]).into_pyarray(py))
 }

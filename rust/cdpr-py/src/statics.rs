@@ -1,36 +1,33 @@
 //! Binding of the robot description and the robot statics (conversion only).
 
-use crate::{run, to_pyerr};
-use cdpr_core::parallel::map_indexed;
-use cdpr_core::robot::{Platform, Pose, Robot, RobotCable};
-use cdpr_core::statics::{
-    forward, from_parts, inverse, is_stable, Load, Model, Statics, StaticsOptions,
-};
+use crate::arrays::{output, Input};
+use crate::error::CoreError;
+use crate::run;
+use cdpr_core::batch::{forward_batch, inverse_batch, StaticsColumns};
+use cdpr_core::robot::{Platform, Pose, Robot};
+use cdpr_core::state::{Load, Model, Statics};
+use cdpr_core::statics::{forward, inverse, is_stable, StaticsOptions};
 use cdpr_core::stiffness::{cartesian, StiffnessModel};
-use cdpr_core::{CdprError, Status};
+use cdpr_core::CdprError;
 use nalgebra::{Matrix3, Vector3, Vector6};
-use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArrayDyn, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::Arc;
 
 /// A validated robot, built once from the Python description and frozen.
 #[pyclass(frozen, name = "RobotCore", module = "cdpr_fast._core")]
 pub struct PyRobot {
-    pub(crate) inner: Robot,
-}
-
-fn v3(s: &[f64], i: usize) -> Vector3<f64> {
-    Vector3::new(s[3 * i], s[3 * i + 1], s[3 * i + 2])
+    pub(crate) inner: Arc<Robot>,
 }
 
 #[pymethods]
 impl PyRobot {
     #[new]
     #[pyo3(signature = (exit_points, attachments, linear_density, ea, tension_min, tension_max, *,
-                        rigid, mass, center_of_mass, inertia, gravity))]
+                        rigid, mass, center_of_mass, inertia, gravity, cable_names))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        py: Python<'_>,
         exit_points: PyReadonlyArray2<'_, f64>,
         attachments: PyReadonlyArray2<'_, f64>,
         linear_density: PyReadonlyArray1<'_, f64>,
@@ -42,49 +39,35 @@ impl PyRobot {
         center_of_mass: [f64; 3],
         inertia: [[f64; 3]; 3],
         gravity: f64,
+        cable_names: Vec<String>,
     ) -> PyResult<Self> {
-        let m = linear_density.len()?;
-        let a = exit_points.as_slice()?;
-        let b = attachments.as_slice()?;
-        let (w, e, lo, hi) = (
-            linear_density.as_slice()?,
-            ea.as_slice()?,
-            tension_min.as_slice()?,
-            tension_max.as_slice()?,
+        let m = Some(linear_density.len()?);
+        let a = Input::new("exit_points", &exit_points, &[m, Some(3)])?;
+        let b = Input::new("attachments", &attachments, &[m, Some(3)])?;
+        let w = Input::new("linear_density", &linear_density, &[m])?;
+        let e = Input::new("ea", &ea, &[m])?;
+        let lo = Input::new("tension_min", &tension_min, &[m])?;
+        let hi = Input::new("tension_max", &tension_max, &[m])?;
+        let (a, b, w, e, lo, hi) = (
+            a.slice()?,
+            b.slice()?,
+            w.slice()?,
+            e.slice()?,
+            lo.slice()?,
+            hi.slice()?,
         );
-        let bad_len = [
-            a.len() == 3 * m,
-            b.len() == 3 * m,
-            e.len() == m,
-            lo.len() == m,
-            hi.len() == m,
-        ];
-        if bad_len.iter().any(|ok| !ok) {
-            return Err(to_pyerr(
-                py,
-                CdprError::invalid("cables", m as f64, "per-cable arrays differ in length"),
-            ));
-        }
-        let cables = (0..m)
-            .map(|i| RobotCable {
-                exit_point: v3(a, i),
-                attachment: v3(b, i),
-                density: w[i],
-                weight: 0.0,
-                ea: e[i],
-                tension_min: lo[i],
-                tension_max: hi[i],
-            })
-            .collect();
         let platform = Platform {
             rigid,
             mass,
             com: Vector3::from(center_of_mass),
             inertia: Matrix3::from_fn(|i, j| inertia[i][j]),
         };
-        Robot::new(cables, platform, gravity)
-            .map(|inner| PyRobot { inner })
-            .map_err(|err| to_pyerr(py, err))
+        let robot = Robot::from_columns(a, b, w, e, lo, hi, platform, gravity)
+            .and_then(|r| r.with_names(cable_names))
+            .map_err(CoreError)?;
+        Ok(PyRobot {
+            inner: Arc::new(robot),
+        })
     }
 
     /// Number of cables.
@@ -106,46 +89,13 @@ impl PyRobot {
     }
 }
 
-pub(crate) fn model_of(py: Python<'_>, name: &str) -> PyResult<Model> {
-    match name {
-        "catenary" => Ok(Model::Catenary),
-        "spring" => Ok(Model::Spring),
-        other => Err(to_pyerr(
-            py,
-            CdprError::invalid(
-                format!("model = {other:?}"),
-                f64::NAN,
-                "expected 'catenary' or 'spring'",
-            ),
-        )),
-    }
-}
-
-pub(crate) fn pose_of(p: &[f64], i: usize) -> Result<Pose, CdprError> {
-    Pose::new(v3(p, 2 * i), v3(p, 2 * i + 1)).map_err(|e| match e {
-        CdprError::InvalidInput {
-            field,
-            value,
-            reason,
-        } => CdprError::InvalidInput {
-            field: format!("pose.{field}"),
-            value,
-            reason,
-        },
-        other => other,
-    })
-}
-
-pub(crate) fn load_of(wrench: &[f64], added_mass: &[f64], i: usize) -> Result<Load, CdprError> {
-    let w = Vector6::from_column_slice(&wrench[6 * i..6 * i + 6]);
-    for k in 0..6 {
-        cdpr_core::error::check_finite("wrench", w[k])?;
-    }
-    cdpr_core::error::check_non_negative("added_mass", added_mass[i])?;
-    Ok(Load {
-        wrench: w,
-        added_mass: added_mass[i],
-    })
+/// One solved statics state, kept on the Rust side: stiffness, mass matrix and DSM start from
+/// it without rebuilding anything.
+#[pyclass(frozen, name = "StaticsCore", module = "cdpr_fast._core")]
+pub struct PyStatics {
+    pub(crate) robot: Arc<Robot>,
+    pub(crate) statics: Statics,
+    stable: bool,
 }
 
 fn options(max_iter: u32, rtol: f64) -> StaticsOptions {
@@ -156,100 +106,82 @@ fn options(max_iter: u32, rtol: f64) -> StaticsOptions {
     }
 }
 
-/// Columns of a batch of statics results (NaN and a status for failed items).
-fn columns<'py>(
-    py: Python<'py>,
-    robot: &Robot,
-    items: Vec<Result<(Statics, bool), CdprError>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let n = items.len();
-    let m = robot.m();
-    let nan = f64::NAN;
-    let mut pose = vec![nan; 6 * n];
-    let (mut fx, mut fz, mut l0) = (vec![nan; n * m], vec![nan; n * m], vec![nan; n * m]);
-    let (mut tb, mut ta) = (vec![nan; n * m], vec![nan; n * m]);
-    let mut force = vec![nan; 3 * n * m];
-    let mut at_min = vec![false; n * m];
-    let mut at_max = vec![false; n * m];
-    let mut slack = vec![false; n * m];
-    let mut residual = vec![nan; n];
-    let mut iterations = vec![0i32; n];
-    let mut stable = vec![false; n];
-    let mut status = vec![Status::Ok.code(); n];
-    let mut messages: Vec<String> = vec![String::new(); n];
-    for (k, item) in items.into_iter().enumerate() {
-        match item {
-            Ok((st, stab)) => {
-                let p = st.pose.position;
-                let r = st.pose.rotation_vector();
-                pose[6 * k..6 * k + 6].copy_from_slice(&[p[0], p[1], p[2], r[0], r[1], r[2]]);
-                for (i, c) in st.cables.iter().enumerate() {
-                    let j = k * m + i;
-                    fx[j] = c.fx;
-                    fz[j] = c.fz;
-                    l0[j] = c.l0;
-                    tb[j] = c.tension_platform;
-                    ta[j] = c.tension_exit;
-                    let f = c.force_on_platform();
-                    force[3 * j..3 * j + 3].copy_from_slice(&[f[0], f[1], f[2]]);
-                    slack[j] = c.slack;
-                }
-                for &i in &st.at_min {
-                    at_min[k * m + i] = true;
-                }
-                for &i in &st.at_max {
-                    at_max[k * m + i] = true;
-                }
-                residual[k] = st.residual;
-                iterations[k] = st.iterations as i32;
-                stable[k] = stab;
-            }
-            Err(e) => {
-                status[k] = e.status().code();
-                if let CdprError::NotConverged {
-                    iterations: it,
-                    residual: res,
-                    ..
-                } = &e
-                {
-                    iterations[k] = *it as i32;
-                    residual[k] = *res;
-                }
-                messages[k] = e.to_string();
-            }
-        }
-    }
+fn parse<T: std::str::FromStr<Err = CdprError>>(name: &str) -> PyResult<T> {
+    name.parse::<T>().map_err(|e| CoreError(e).into())
+}
+
+/// The columns of a statics batch as a dict of shaped numpy arrays.
+fn columns_dict(py: Python<'_>, c: StaticsColumns) -> PyResult<Bound<'_, PyDict>> {
+    let (n, m) = (c.n, c.m);
     let d = PyDict::new(py);
-    d.set_item("pose", pose.into_pyarray(py))?;
-    d.set_item("fx", fx.into_pyarray(py))?;
-    d.set_item("fz", fz.into_pyarray(py))?;
-    d.set_item("unstrained_lengths", l0.into_pyarray(py))?;
-    d.set_item("tensions", tb.into_pyarray(py))?;
-    d.set_item("tensions_exit", ta.into_pyarray(py))?;
-    d.set_item("forces", force.into_pyarray(py))?;
-    d.set_item("at_min", at_min.into_pyarray(py))?;
-    d.set_item("at_max", at_max.into_pyarray(py))?;
-    d.set_item("slack", slack.into_pyarray(py))?;
-    d.set_item("residual", residual.into_pyarray(py))?;
-    d.set_item("iterations", iterations.into_pyarray(py))?;
-    d.set_item("stable", stable.into_pyarray(py))?;
-    d.set_item("status", status.into_pyarray(py))?;
-    d.set_item("messages", messages)?;
+    d.set_item("pose", output(py, c.pose, &[n, 6])?)?;
+    d.set_item("fx", output(py, c.fx, &[n, m])?)?;
+    d.set_item("fz", output(py, c.fz, &[n, m])?)?;
+    d.set_item(
+        "unstrained_lengths",
+        output(py, c.unstrained_lengths, &[n, m])?,
+    )?;
+    d.set_item("tensions", output(py, c.tensions, &[n, m])?)?;
+    d.set_item("tensions_exit", output(py, c.tensions_exit, &[n, m])?)?;
+    d.set_item("forces", output(py, c.forces, &[n, m, 3])?)?;
+    d.set_item("at_min", output(py, c.at_min, &[n, m])?)?;
+    d.set_item("at_max", output(py, c.at_max, &[n, m])?)?;
+    d.set_item("slack", output(py, c.slack, &[n, m])?)?;
+    d.set_item("residual", output(py, c.residual, &[n])?)?;
+    d.set_item("iterations", output(py, c.iterations, &[n])?)?;
+    d.set_item("stable", output(py, c.stable, &[n])?)?;
+    d.set_item("status", output(py, c.status, &[n])?)?;
+    d.set_item("messages", c.messages)?;
+    d.set_item("error_cables", c.error_cables)?;
     Ok(d)
 }
 
-fn raise_first(py: Python<'_>, items: &[Result<(Statics, bool), CdprError>]) -> PyResult<()> {
-    if let Some(Err(e)) = items.first() {
-        return Err(to_pyerr(py, e.clone()));
+#[pymethods]
+impl PyStatics {
+    /// The state as statics columns of one item.
+    fn columns<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let item = Ok((self.statics.clone(), self.stable));
+        columns_dict(py, StaticsColumns::pack(self.robot.m(), &[item]))
     }
-    Ok(())
+
+    /// Cable model of the state (`"catenary"` or `"spring"`).
+    #[getter]
+    fn model(&self) -> &'static str {
+        match self.statics.model {
+            Model::Catenary => "catenary",
+            Model::Spring => "spring",
+        }
+    }
+
+    /// Cartesian stiffness `(dof, dof)` of `model` at this state.
+    fn stiffness<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let kmodel: StiffnessModel = parse(model)?;
+        let k = cartesian(&self.robot, &self.statics, kmodel).map_err(CoreError)?;
+        let n = k.nrows();
+        output(py, k.transpose().as_slice().to_vec(), &[n, n])
+    }
+
+    /// Platform mass matrix about the reference point `(dof, dof)` (with the added mass).
+    fn mass_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let m = cdpr_core::platform::platform_mass(
+            &self.robot,
+            &self.statics.pose,
+            self.statics.load.added_mass,
+        );
+        let n = m.nrows();
+        output(py, m.transpose().as_slice().to_vec(), &[n, n])
+    }
 }
 
-/// Inverse statics of `n` poses (`(n, 6)` position + rotation vector), wrenches `(n, 6)` and
-/// added masses `(n,)`. With `raise_errors`, the first item's error is raised instead.
+/// Inverse statics of `n` poses (`(n, 6)`), wrenches `(n, 6)` and added masses `(n,)`: statics
+/// columns with a per-item status.
 #[pyfunction]
 #[pyo3(signature = (robot, poses, wrench, added_mass, *, model, parallel=true, threads=None,
-                    raise_errors=false, max_iter=100, rtol=1e-12))]
+                    max_iter=100, rtol=1e-12))]
 #[allow(clippy::too_many_arguments)]
 pub fn inverse_statics<'py>(
     py: Python<'py>,
@@ -260,36 +192,73 @@ pub fn inverse_statics<'py>(
     model: &str,
     parallel: bool,
     threads: Option<usize>,
-    raise_errors: bool,
     max_iter: u32,
     rtol: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mdl = model_of(py, model)?;
-    let p = poses.as_slice()?;
-    let (w, am) = (wrench.as_slice()?, added_mass.as_slice()?);
-    let n = p.len() / 6;
+    let mdl: Model = parse(model)?;
+    let p = Input::new("poses", &poses, &[None, Some(6)])?;
+    let w = Input::new("wrench", &wrench, &[Some(p.len()), Some(6)])?;
+    let am = Input::new("added_mass", &added_mass, &[Some(p.len())])?;
+    let (p, w, am) = (p.slice()?, w.slice()?, am.slice()?);
     let r = &robot.inner;
     let opts = options(max_iter, rtol);
     let items = run(py, threads, || {
-        map_indexed(n, parallel, |k| {
-            let pose = pose_of(p, k)?;
-            let load = load_of(w, am, k)?;
-            let st = inverse(r, &pose, mdl, &load, &opts)?;
-            let stab = is_stable(r, &st).unwrap_or(false);
-            Ok((st, stab))
+        inverse_batch(r, p, w, am, mdl, &opts, parallel)
+    })?
+    .map_err(CoreError)?;
+    columns_dict(py, StaticsColumns::pack(r.m(), &items))
+}
+
+fn one_pose(name: &str, values: &PyReadonlyArray1<'_, f64>) -> PyResult<Pose> {
+    let v = Input::new("pose", values, &[Some(6)])?;
+    Ok(Pose::from_slice(name, v.slice()?).map_err(CoreError)?)
+}
+
+fn one_load(wrench: &PyReadonlyArray1<'_, f64>, added_mass: f64) -> PyResult<Load> {
+    let w = Input::new("wrench", wrench, &[Some(6)])?;
+    Ok(Load::new(Vector6::from_column_slice(w.slice()?), added_mass).map_err(CoreError)?)
+}
+
+/// Inverse statics of one pose `(6,)` under a wrench `(6,)` and an added mass; raises on
+/// failure.
+#[pyfunction]
+#[pyo3(signature = (robot, pose, wrench, added_mass, *, model, max_iter=100, rtol=1e-12))]
+#[allow(clippy::too_many_arguments)]
+pub fn inverse_statics_one(
+    py: Python<'_>,
+    robot: &PyRobot,
+    pose: PyReadonlyArray1<'_, f64>,
+    wrench: PyReadonlyArray1<'_, f64>,
+    added_mass: f64,
+    model: &str,
+    max_iter: u32,
+    rtol: f64,
+) -> PyResult<PyStatics> {
+    let mdl: Model = parse(model)?;
+    let p = one_pose("pose", &pose)?;
+    let load = one_load(&wrench, added_mass)?;
+    let r = Arc::clone(&robot.inner);
+    let opts = options(max_iter, rtol);
+    let (statics, stable) = py
+        .detach(|| {
+            inverse(&r, &p, mdl, &load, &opts).map(|st| {
+                let stable = is_stable(&r, &st).unwrap_or(false);
+                (st, stable)
+            })
         })
-    })?;
-    if raise_errors {
-        raise_first(py, &items)?;
-    }
-    columns(py, r, items)
+        .map_err(CoreError)?;
+    Ok(PyStatics {
+        robot: r,
+        statics,
+        stable,
+    })
 }
 
 /// Forward statics for unstrained lengths `(m,)` under `n` loads (wrenches `(n, 6)`, added
-/// masses `(n,)`), each from the `initial` pose `(6,)`.
+/// masses `(n,)`), each from the `initial` pose `(6,)`: statics columns with per-item status.
 #[pyfunction]
 #[pyo3(signature = (robot, unstrained_lengths, wrench, added_mass, initial, *, model,
-                    parallel=true, threads=None, raise_errors=false, max_iter=100, rtol=1e-12))]
+                    parallel=true, threads=None, max_iter=100, rtol=1e-12))]
 #[allow(clippy::too_many_arguments)]
 pub fn forward_statics<'py>(
     py: Python<'py>,
@@ -301,87 +270,57 @@ pub fn forward_statics<'py>(
     model: &str,
     parallel: bool,
     threads: Option<usize>,
-    raise_errors: bool,
     max_iter: u32,
     rtol: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mdl = model_of(py, model)?;
-    let l0 = unstrained_lengths.as_slice()?;
-    let (w, am) = (wrench.as_slice()?, added_mass.as_slice()?);
-    let init = pose_of(initial.as_slice()?, 0).map_err(|e| to_pyerr(py, e.in_field("initial_")))?;
-    let n = am.len();
+    let mdl: Model = parse(model)?;
     let r = &robot.inner;
+    let l0 = Input::new("unstrained_lengths", &unstrained_lengths, &[Some(r.m())])?;
+    let w = Input::new("wrench", &wrench, &[None, Some(6)])?;
+    let am = Input::new("added_mass", &added_mass, &[Some(w.len())])?;
+    let init = one_pose("initial_pose", &initial)?;
+    let (l0, w, am) = (l0.slice()?, w.slice()?, am.slice()?);
     let opts = options(max_iter, rtol);
     let items = run(py, threads, || {
-        map_indexed(n, parallel, |k| {
-            let load = load_of(w, am, k)?;
-            let st = forward(r, l0, mdl, &load, &init, &opts)?;
-            let stab = is_stable(r, &st)?;
-            Ok((st, stab))
-        })
-    })?;
-    if raise_errors {
-        raise_first(py, &items)?;
-    }
-    columns(py, r, items)
+        forward_batch(r, l0, w, am, &init, mdl, &opts, parallel)
+    })?
+    .map_err(CoreError)?;
+    columns_dict(py, StaticsColumns::pack(r.m(), &items))
 }
 
-/// Cartesian stiffness (`(dof, dof)`, row-major flat) of a stored statics result.
+/// Forward statics of unstrained lengths `(m,)` under one load from `initial` `(6,)`; raises on
+/// failure.
 #[pyfunction]
-#[pyo3(signature = (robot, pose, fx, fz, unstrained_lengths, wrench, added_mass, *,
-                    statics_model, model))]
+#[pyo3(signature = (robot, unstrained_lengths, wrench, added_mass, initial, *, model,
+                    max_iter=100, rtol=1e-12))]
 #[allow(clippy::too_many_arguments)]
-pub fn stiffness_matrix<'py>(
-    py: Python<'py>,
+pub fn forward_statics_one(
+    py: Python<'_>,
     robot: &PyRobot,
-    pose: PyReadonlyArray1<'py, f64>,
-    fx: PyReadonlyArray1<'py, f64>,
-    fz: PyReadonlyArray1<'py, f64>,
-    unstrained_lengths: PyReadonlyArray1<'py, f64>,
-    wrench: PyReadonlyArray1<'py, f64>,
+    unstrained_lengths: PyReadonlyArray1<'_, f64>,
+    wrench: PyReadonlyArray1<'_, f64>,
     added_mass: f64,
-    statics_model: &str,
+    initial: PyReadonlyArray1<'_, f64>,
     model: &str,
-) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-    let smodel = model_of(py, statics_model)?;
-    let kmodel = match model {
-        "catenary" => StiffnessModel::Catenary,
-        "spring" => StiffnessModel::Spring,
-        "spring-geometric" => StiffnessModel::SpringGeometric,
-        other => {
-            return Err(to_pyerr(
-                py,
-                CdprError::invalid(
-                    format!("model = {other:?}"),
-                    f64::NAN,
-                    "expected 'catenary', 'spring' or 'spring-geometric'",
-                ),
-            ))
-        }
-    };
-    if kmodel == StiffnessModel::Catenary && smodel != Model::Catenary {
-        return Err(to_pyerr(
-            py,
-            CdprError::invalid(
-                "model = 'catenary'",
-                f64::NAN,
-                "the catenary stiffness needs a catenary statics result",
-            ),
-        ));
-    }
-    let r = &robot.inner;
-    let p = pose_of(pose.as_slice()?, 0).map_err(|e| to_pyerr(py, e))?;
-    let load = load_of(wrench.as_slice()?, &[added_mass], 0).map_err(|e| to_pyerr(py, e))?;
-    let st = from_parts(
-        r,
-        &p,
-        fx.as_slice()?,
-        fz.as_slice()?,
-        unstrained_lengths.as_slice()?,
-        smodel,
-        &load,
-    )
-    .map_err(|e| to_pyerr(py, e))?;
-    let k = cartesian(r, &st, kmodel).map_err(|e| to_pyerr(py, e))?;
-    Ok(k.transpose().as_slice().to_vec().into_pyarray(py))
+    max_iter: u32,
+    rtol: f64,
+) -> PyResult<PyStatics> {
+    let mdl: Model = parse(model)?;
+    let r = Arc::clone(&robot.inner);
+    let l0 = Input::new("unstrained_lengths", &unstrained_lengths, &[Some(r.m())])?;
+    let l0 = l0.slice()?;
+    let init = one_pose("initial_pose", &initial)?;
+    let load = one_load(&wrench, added_mass)?;
+    let opts = options(max_iter, rtol);
+    let (statics, stable) = py
+        .detach(|| {
+            forward(&r, l0, mdl, &load, &init, &opts)
+                .and_then(|st| is_stable(&r, &st).map(|stable| (st, stable)))
+        })
+        .map_err(CoreError)?;
+    Ok(PyStatics {
+        robot: r,
+        statics,
+        stable,
+    })
 }

@@ -1,33 +1,113 @@
 //! Binding of the workspace sweep (conversion only).
 
-use crate::statics::{load_of, pose_of, PyRobot};
-use crate::{run, to_pyerr};
-use cdpr_core::parallel::map_indexed;
-use cdpr_core::workspace::{sweep_pose, SweepOptions};
-use cdpr_core::Status;
-use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
+use crate::arrays::{output, Input};
+use crate::dynamics::{count_arrays, CountArrays};
+use crate::error::CoreError;
+use crate::run;
+use crate::statics::PyRobot;
+use cdpr_core::state::Load;
+use cdpr_core::workspace::{sweep, Sweep, SweepOptions};
+use nalgebra::Vector6;
+use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Sweep `n` poses (`(n, 6)`): every quantity of [`sweep_pose`], per-pose status and NaN.
+/// A finished sweep, kept on the Rust side: its columns, and each pose's DSM for the search of
+/// the first DSM frequency.
+#[pyclass(frozen, name = "SweepCore", module = "cdpr_fast._core")]
+pub struct PySweep {
+    inner: Sweep,
+}
+
+#[pymethods]
+impl PySweep {
+    /// The per-pose quantities as a dict of shaped numpy arrays (frequencies in rad/s).
+    fn columns<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.inner.columns.clone();
+        let (n, m) = (c.n, c.m);
+        let d = PyDict::new(py);
+        for (name, v) in [
+            ("tensions", c.tensions),
+            ("tensions_spring", c.tensions_spring),
+            ("unstrained_lengths", c.unstrained_lengths),
+            ("length_difference", c.length_difference),
+        ] {
+            d.set_item(name, output(py, v, &[n, m])?)?;
+        }
+        for (name, v) in [
+            ("max_lambda2", c.max_lambda2),
+            ("min_translational_stiffness", c.min_translational_stiffness),
+            (
+                "min_translational_stiffness_spring",
+                c.min_translational_stiffness_spring,
+            ),
+            ("min_rotational_stiffness", c.min_rotational_stiffness),
+            (
+                "min_rotational_stiffness_spring",
+                c.min_rotational_stiffness_spring,
+            ),
+            ("pose_error_catenary", c.pose_error_catenary),
+            ("pose_error_spring", c.pose_error_spring),
+            ("rotation_error_catenary", c.rotation_error_catenary),
+            ("rotation_error_spring", c.rotation_error_spring),
+            ("first_omega_spring", c.first_omega_spring),
+            ("first_omega_sag_static", c.first_omega_sag_static),
+            (
+                "cable_modes_below_sag_static",
+                c.cable_modes_below_sag_static,
+            ),
+        ] {
+            d.set_item(name, output(py, v, &[n])?)?;
+        }
+        for (name, v) in [
+            ("pose_error_status", c.pose_error_status),
+            ("frequency_status", c.frequency_status),
+            ("status", c.status),
+        ] {
+            d.set_item(name, output(py, v, &[n])?)?;
+        }
+        d.set_item("messages", c.messages)?;
+        Ok(d)
+    }
+
+    /// Wittrick–Williams counts of pose `items[k]` at `omegas[k]` [rad/s]: `(j0, s)`.
+    #[pyo3(signature = (items, omegas, *, parallel=true))]
+    fn counts<'py>(
+        &self,
+        py: Python<'py>,
+        items: PyReadonlyArray1<'py, i64>,
+        omegas: PyReadonlyArray1<'py, f64>,
+        parallel: bool,
+    ) -> PyResult<CountArrays<'py>> {
+        let items = Input::new("items", &items, &[None])?;
+        let items = items.slice()?;
+        let w = Input::new("omegas", &omegas, &[Some(items.len())])?;
+        let w = w.slice()?;
+        let counts = run(py, None, || self.inner.counts(items, w, parallel))?.map_err(CoreError)?;
+        count_arrays(py, counts)
+    }
+}
+
+/// Sweep `n` poses (`(n, 6)`) with one working load: a [`PySweep`].
 #[pyfunction]
 #[pyo3(signature = (robot, poses, wrench, added_mass, *, stiffness=true, pose_error=true,
                     frequency=true, parallel=true, threads=None))]
 #[allow(clippy::too_many_arguments)]
-pub fn workspace_sweep<'py>(
-    py: Python<'py>,
+pub fn workspace_sweep(
+    py: Python<'_>,
     robot: &PyRobot,
-    poses: PyReadonlyArray2<'py, f64>,
-    wrench: PyReadonlyArray1<'py, f64>,
+    poses: PyReadonlyArray2<'_, f64>,
+    wrench: PyReadonlyArray1<'_, f64>,
     added_mass: f64,
     stiffness: bool,
     pose_error: bool,
     frequency: bool,
     parallel: bool,
     threads: Option<usize>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PySweep> {
     let r = &robot.inner;
-    let load = load_of(wrench.as_slice()?, &[added_mass], 0).map_err(|e| to_pyerr(py, e))?;
+    let w = Input::new("wrench", &wrench, &[Some(6)])?;
+    let load = Load::new(Vector6::from_column_slice(w.slice()?), added_mass).map_err(CoreError)?;
     let opts = SweepOptions {
         load,
         stiffness,
@@ -35,88 +115,8 @@ pub fn workspace_sweep<'py>(
         frequency,
         ..SweepOptions::default()
     };
-    let p = poses.as_slice()?;
-    let n = p.len() / 6;
-    let items = run(py, threads, || {
-        map_indexed(n, parallel, |k| {
-            let pose = pose_of(p, k)?;
-            sweep_pose(r, &pose, &opts)
-        })
-    })?;
-    let m = r.m();
-    let nan = f64::NAN;
-    let mut cols: Vec<(&str, Vec<f64>, usize)> = vec![
-        ("tensions", vec![nan; n * m], m),
-        ("tensions_spring", vec![nan; n * m], m),
-        ("unstrained_lengths", vec![nan; n * m], m),
-        ("length_difference", vec![nan; n * m], m),
-        ("max_lambda2", vec![nan; n], 1),
-        ("min_translational_stiffness", vec![nan; n], 1),
-        ("min_translational_stiffness_spring", vec![nan; n], 1),
-        ("min_rotational_stiffness", vec![nan; n], 1),
-        ("min_rotational_stiffness_spring", vec![nan; n], 1),
-        ("pose_error_catenary", vec![nan; n], 1),
-        ("pose_error_spring", vec![nan; n], 1),
-        ("rotation_error_catenary", vec![nan; n], 1),
-        ("rotation_error_spring", vec![nan; n], 1),
-        ("first_frequency_dsm", vec![nan; n], 1),
-        ("first_frequency_spring", vec![nan; n], 1),
-        ("first_frequency_sag_static", vec![nan; n], 1),
-        ("cable_modes_below_first_platform_mode", vec![nan; n], 1),
-        ("pose_error_status", vec![nan; n], 1),
-        ("frequency_status", vec![nan; n], 1),
-    ];
-    let mut status = vec![Status::Ok.code(); n];
-    let mut messages = vec![String::new(); n];
-    let hz = 0.5 / std::f64::consts::PI;
-    for (k, item) in items.into_iter().enumerate() {
-        match item {
-            Ok(s) => {
-                let scalars = [
-                    s.max_lambda2,
-                    s.min_translational_stiffness[0],
-                    s.min_translational_stiffness[1],
-                    s.min_rotational_stiffness[0],
-                    s.min_rotational_stiffness[1],
-                    s.pose_error[0],
-                    s.pose_error[1],
-                    s.rotation_error[0],
-                    s.rotation_error[1],
-                    s.first_frequency[0] * hz,
-                    s.first_frequency[1] * hz,
-                    s.first_frequency[2] * hz,
-                    if frequency && s.frequency_status == Status::Ok {
-                        s.cable_modes_below_platform as f64
-                    } else {
-                        nan
-                    },
-                    s.pose_error_status.code() as f64,
-                    s.frequency_status.code() as f64,
-                ];
-                let vectors = [
-                    &s.tensions,
-                    &s.tensions_spring,
-                    &s.unstrained_lengths,
-                    &s.length_difference,
-                ];
-                for (c, v) in cols.iter_mut().take(4).zip(vectors) {
-                    c.1[k * m..(k + 1) * m].copy_from_slice(v);
-                }
-                for (c, v) in cols.iter_mut().skip(4).zip(scalars) {
-                    c.1[k] = v;
-                }
-            }
-            Err(e) => {
-                status[k] = e.status().code();
-                messages[k] = e.to_string();
-            }
-        }
-    }
-    let d = PyDict::new(py);
-    for (name, v, _) in cols {
-        d.set_item(name, v.into_pyarray(py))?;
-    }
-    d.set_item("status", status.into_pyarray(py))?;
-    d.set_item("messages", messages)?;
-    Ok(d)
+    let p = Input::new("poses", &poses, &[None, Some(6)])?;
+    let p = p.slice()?;
+    let inner = run(py, threads, || sweep(r, p, &opts, parallel))?.map_err(CoreError)?;
+    Ok(PySweep { inner })
 }

@@ -220,7 +220,8 @@ fn collect_solutions(items: Vec<Result<Solution, CdprError>>) -> SolveColumns {
                 out.tension_platform.push(s.tau_b);
                 out.tension_exit.push(s.tau_a);
                 out.residual.push(sol.residual);
-                out.iterations.push(sol.iterations as i32);
+                out.iterations
+                    .push(i32::try_from(sol.iterations).unwrap_or(i32::MAX));
                 out.status.push(Status::Ok.code());
             }
             Err(e) => {
@@ -233,7 +234,7 @@ fn collect_solutions(items: Vec<Result<Solution, CdprError>>) -> SolveColumns {
                         iterations,
                         residual,
                         ..
-                    } => (iterations as i32, residual),
+                    } => (i32::try_from(iterations).unwrap_or(i32::MAX), residual),
                     _ => (0, f64::NAN),
                 };
                 out.residual.push(res);

@@ -166,6 +166,7 @@ impl State {
 
     /// End point `(x_B, z_B)` [m] relative to A.
     #[inline]
+    #[must_use]
     pub fn endpoint(&self) -> Vector2<f64> {
         let Cable { l0, ea, .. } = self.cable;
         Vector2::new(
@@ -176,6 +177,7 @@ impl State {
 
     /// Flexibility `C = ∂(x_B, z_B)/∂(fx, fz)` [m/N], symmetric positive definite.
     #[inline]
+    #[must_use]
     pub fn flexibility(&self) -> Matrix2<f64> {
         let Cable { l0, ea, .. } = self.cable;
         let e = l0 / ea;
@@ -186,6 +188,7 @@ impl State {
 
     /// Sensitivity of the end point to the unstrained length, `∂(x_B, z_B)/∂L0` [-].
     #[inline]
+    #[must_use]
     pub fn dendpoint_dl0(&self) -> Vector2<f64> {
         let k = (1.0 + self.tau_a / self.cable.ea) / self.tau_a;
         Vector2::new(k * self.fx, k * self.fa)
@@ -194,11 +197,13 @@ impl State {
     /// Out-of-plane (lateral) stiffness at B, `fx/x_B = 1/(l0/ea + P)` [N/m]; its vertical limit is
     /// the isotropic lateral stiffness of a vertical cable.
     #[inline]
+    #[must_use]
     pub fn lateral_stiffness(&self) -> f64 {
         1.0 / (self.cable.l0 / self.cable.ea + self.p)
     }
 
     /// Strained (stretched) arc length of the cable [m].
+    #[must_use]
     pub fn strained_length(&self) -> f64 {
         let State {
             fx,
@@ -551,12 +556,14 @@ impl CablePlane {
 
     /// World-frame vector of in-plane components `(h, vz)`: `h u + vz e_z`.
     #[inline]
+    #[must_use]
     pub fn to_world(&self, h: f64, vz: f64) -> Vector3<f64> {
         self.u * h + Vector3::z() * vz
     }
 
     /// Rotation from local `(u, v, e_z)` to world.
     #[inline]
+    #[must_use]
     pub fn rotation(&self) -> Matrix3<f64> {
         Matrix3::from_columns(&[self.u, self.v, Vector3::z()])
     }
@@ -614,6 +621,7 @@ impl SpatialCable {
 
     /// World-frame force applied by the platform on the cable at B [N] (the cable pulls the
     /// platform with the opposite force).
+    #[must_use]
     pub fn force_world(&self) -> Vector3<f64> {
         let s = &self.solution.state;
         self.plane.to_world(s.fx, s.fz)
@@ -644,7 +652,7 @@ mod tests {
             Some((m, e)) => (m, e.parse::<i32>().unwrap()),
             None => (printed, 0),
         };
-        let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+        let decimals = i32::try_from(mantissa.split_once('.').map_or(0, |(_, d)| d.len())).unwrap();
         let tol = 0.5 * 10f64.powi(exp - decimals) * (1.0 + 1e-9);
         assert!(
             (value - reference).abs() <= tol,
