@@ -175,6 +175,12 @@ def test_rotations_of_exactly_pi_about_axes() -> None:
 def test_skew_is_the_cross_product() -> None:
     a, b = np.array([1.0, -2.0, 0.5]), np.array([0.3, 0.7, -1.1])
     np.testing.assert_allclose(skew(a) @ b, np.cross(a, b), atol=1e-15)
+    # A stack of vectors gives a stack of matrices.
+    stack = np.stack([a, b, a + b])
+    assert skew(stack).shape == (3, 3, 3)
+    np.testing.assert_allclose(skew(stack) @ b, np.cross(stack, b), atol=1e-15)
+    with pytest.raises(InvalidInputError, match="shape"):
+        skew([1.0, 2.0])
 
 
 # -- conversions -----------------------------------------------------------------------------
@@ -310,7 +316,7 @@ def test_error_definition_and_zero_error() -> None:
 
 
 def test_small_increment_moves_points_to_first_order() -> None:
-    """δB = δp + δθ × (R b) (physics.md §1) for an increment of size h → 0."""
+    """δB = δp + δθ × (R b) (docs/conventions.md) for an increment of size h → 0."""
     pose = Pose([0.3, -0.2, 1.5], [0.4, 0.1, -0.7])
     b = np.array([0.15, -0.15, 0.15])
     dp, dtheta = np.array([1.0, -2.0, 0.5]), np.array([0.3, 0.2, -0.4])

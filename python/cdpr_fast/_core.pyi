@@ -8,6 +8,8 @@ from numpy.typing import NDArray
 __all__ = [
     "DsmCore",
     "RobotCore",
+    "StaticsCore",
+    "SweepCore",
     "__version__",
     "catenary_check_spatial",
     "catenary_check_state",
@@ -17,9 +19,9 @@ __all__ = [
     "catenary_spatial_batch",
     "catenary_state_batch",
     "forward_statics",
+    "forward_statics_one",
     "inverse_statics",
-    "platform_mass_matrix",
-    "stiffness_matrix",
+    "inverse_statics_one",
     "workspace_sweep",
 ]
 
@@ -96,6 +98,7 @@ class RobotCore:
         center_of_mass: list[float] | tuple[float, float, float],
         inertia: list[list[float]],
         gravity: float,
+        cable_names: list[str],
     ) -> RobotCore: ...
     @property
     def m(self) -> int: ...
@@ -103,6 +106,16 @@ class RobotCore:
     def dof(self) -> int: ...
     @property
     def length_scale(self) -> float: ...
+
+@final
+class StaticsCore:
+    """One solved statics state, kept on the Rust side."""
+
+    def columns(self) -> dict[str, Any]: ...
+    @property
+    def model(self) -> str: ...
+    def stiffness(self, model: str) -> _F: ...
+    def mass_matrix(self) -> _F: ...
 
 def inverse_statics(
     robot: RobotCore,
@@ -113,10 +126,19 @@ def inverse_statics(
     model: str,
     parallel: bool = True,
     threads: int | None = None,
-    raise_errors: bool = False,
     max_iter: int = 100,
     rtol: float = 1e-12,
 ) -> dict[str, Any]: ...
+def inverse_statics_one(
+    robot: RobotCore,
+    pose: _F,
+    wrench: _F,
+    added_mass: float,
+    *,
+    model: str,
+    max_iter: int = 100,
+    rtol: float = 1e-12,
+) -> StaticsCore: ...
 def forward_statics(
     robot: RobotCore,
     unstrained_lengths: _F,
@@ -127,39 +149,26 @@ def forward_statics(
     model: str,
     parallel: bool = True,
     threads: int | None = None,
-    raise_errors: bool = False,
     max_iter: int = 100,
     rtol: float = 1e-12,
 ) -> dict[str, Any]: ...
-def stiffness_matrix(
+def forward_statics_one(
     robot: RobotCore,
-    pose: _F,
-    fx: _F,
-    fz: _F,
     unstrained_lengths: _F,
     wrench: _F,
     added_mass: float,
+    initial: _F,
     *,
-    statics_model: str,
     model: str,
-) -> _F: ...
+    max_iter: int = 100,
+    rtol: float = 1e-12,
+) -> StaticsCore: ...
 
 @final
 class DsmCore:
-    """The robot DSM at one catenary statics solution (optionally with FE chains)."""
+    """The robot DSM at one catenary statics state (optionally with FE chains)."""
 
-    def __new__(
-        cls,
-        robot: RobotCore,
-        pose: _F,
-        fx: _F,
-        fz: _F,
-        unstrained_lengths: _F,
-        wrench: _F,
-        added_mass: float,
-        *,
-        elements: int | None = None,
-    ) -> DsmCore: ...
+    def __new__(cls, statics: StaticsCore, *, elements: int | None = None) -> DsmCore: ...
     @property
     def dof(self) -> int: ...
     def mass_matrix(self) -> _F: ...
@@ -187,9 +196,16 @@ class DsmCore:
         damp_tension: bool = False,
         viscous: float = 0.0,
     ) -> tuple[_F, _F]: ...
-    def cable_counts(self, omegas: _F) -> NDArray[np.int64]: ...
 
-def platform_mass_matrix(robot: RobotCore, pose: _F, added_mass: float) -> _F: ...
+@final
+class SweepCore:
+    """A finished workspace sweep: per-pose columns and each pose's DSM."""
+
+    def columns(self) -> dict[str, Any]: ...
+    def counts(
+        self, items: NDArray[np.int64], omegas: _F, *, parallel: bool = True
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
+
 def workspace_sweep(
     robot: RobotCore,
     poses: _F,
@@ -201,4 +217,4 @@ def workspace_sweep(
     frequency: bool = True,
     parallel: bool = True,
     threads: int | None = None,
-) -> dict[str, Any]: ...
+) -> SweepCore: ...

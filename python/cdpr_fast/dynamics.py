@@ -17,6 +17,7 @@ platform mass with the static stiffness of that model; no cable modes).
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -27,8 +28,9 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from .catenary import as_float_array
 from .errors import ConvergenceError, InvalidInputError, ModelValidityWarning
+from .pose import skew
 from .robot import Robot
-from .statics import StaticsResult, check_statics, core_robot, stiffness_matrix
+from .statics import StaticsResult, check_statics, stiffness_matrix
 
 __all__ = [
     "FrequencyResponse",
@@ -39,6 +41,7 @@ __all__ = [
     "log_determinant",
     "mass_matrix",
     "natural_frequencies",
+    "wittrick_williams_bisect",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -53,10 +56,6 @@ _invalid = InvalidInputError.of
 
 def _check_statics(robot: Robot, statics: StaticsResult, *, catenary: bool = True) -> None:
     check_statics(robot, statics, catenary=catenary)
-
-
-def _pose6(statics: StaticsResult) -> FloatArray:
-    return np.ascontiguousarray(np.concatenate([statics.pose.position, statics.pose.rotation]))
 
 
 def dsm_core(robot: Robot, statics: StaticsResult, *, elements: int | None = None) -> Any:
@@ -80,16 +79,7 @@ def dsm_core(robot: Robot, statics: StaticsResult, *, elements: int | None = Non
     cache: dict[int | None, Any] = statics.__dict__.setdefault("_dsm_cache", {})
     key = None if elements is None else int(elements)
     if key not in cache:
-        cache[key] = _core.DsmCore(
-            core_robot(robot),
-            _pose6(statics),
-            np.ascontiguousarray(statics.fx),
-            np.ascontiguousarray(statics.fz),
-            np.ascontiguousarray(statics.unstrained_lengths),
-            np.ascontiguousarray(statics.wrench),
-            float(statics.added_mass),
-            elements=key,
-        )
+        cache[key] = _core.DsmCore(statics.core, elements=key)
     return cache[key]
 
 
@@ -108,8 +98,7 @@ def mass_matrix(robot: Robot, statics: StaticsResult) -> FloatArray:
         platform), including the statics' added mass.
     """
     _check_statics(robot, statics, catenary=False)
-    m = _core.platform_mass_matrix(core_robot(robot), _pose6(statics), float(statics.added_mass))
-    return m.reshape(robot.dof, robot.dof)
+    return np.asarray(statics.core.mass_matrix())
 
 
 def _omegas(name: str, values: ArrayLike, *, hz: bool) -> FloatArray:
@@ -307,9 +296,7 @@ def _lever_matrices(robot: Robot, statics: StaticsResult) -> FloatArray:
     g[:, :, :3] = np.eye(3)
     if dof == 6:
         r = statics.pose.transform(robot.attachments) - statics.pose.position
-        for i in range(m):
-            rx = np.array([[0, -r[i, 2], r[i, 1]], [r[i, 2], 0, -r[i, 0]], [-r[i, 1], r[i, 0], 0]])
-            g[i, :, 3:] = -rx
+        g[:, :, 3:] = -skew(r)
     return g
 
 
@@ -368,6 +355,55 @@ def _multiplicity(f: FloatArray, rtol: float) -> NDArray[np.int64]:
             mult[start:i] = i - start
             start = i
     return mult
+
+
+def wittrick_williams_bisect(
+    count: Callable[[FloatArray, NDArray[np.intp]], NDArray[np.int64]],
+    target: NDArray[np.int64],
+    lo: FloatArray,
+    hi: FloatArray,
+    *,
+    rtol: float,
+    max_iter: int = 200,
+) -> tuple[FloatArray, FloatArray]:
+    """Narrow brackets ``[lo, hi]`` of natural frequencies by bisection on the mode count.
+
+    Entry k brackets the ``target[k]``-th natural frequency: ``count(lo) < target <=
+    count(hi)``. Each step halves every bracket wider than ``rtol * hi`` with one batched call
+    of ``count``, so one search serves the modes of one pose and the first mode of every pose of
+    a sweep alike (docs/dynamics.md#wittrick-williams). The count is exact at every trial
+    frequency, poles of the cable DSMs included, so no root is missed or taken twice.
+
+    Parameters
+    ----------
+    count : callable
+        ``count(omega, entries)``: the Wittrick–Williams count ``J`` (natural frequencies below
+        ``omega``) of the entries ``entries`` (indices into the brackets) at ``omega`` [rad/s],
+        both shape (k,).
+    target : numpy.ndarray of int, shape (n,)
+        Which natural frequency (1-based) each bracket holds.
+    lo, hi : numpy.ndarray, shape (n,)
+        Brackets [rad/s]; not modified.
+    rtol : float
+        Relative width at which a bracket is converged.
+    max_iter : int, optional
+        Bisection steps at most (200 halve any bracket of doubles).
+
+    Returns
+    -------
+    lo, hi : numpy.ndarray, shape (n,)
+        The converged brackets; the frequency is ``0.5 * (lo + hi)``.
+    """
+    lo, hi = lo.copy(), hi.copy()
+    for _ in range(max_iter):
+        active = np.flatnonzero((hi - lo) > rtol * hi)
+        if active.size == 0:
+            break
+        mid = 0.5 * (lo[active] + hi[active])
+        above = count(mid, active) >= target[active]
+        hi[active[above]] = mid[above]
+        lo[active[~above]] = mid[~above]
+    return lo, hi
 
 
 def natural_frequencies(
@@ -434,7 +470,7 @@ def natural_frequencies(
     n_el = DEFAULT_ELEMENTS if elements is None else elements
     core = dsm_core(robot, statics, elements=n_el if fe else None)
 
-    def count(w: FloatArray) -> NDArray[np.int64]:
+    def count(w: FloatArray, entries: NDArray[np.intp] | None = None) -> NDArray[np.int64]:
         j0, s = core.counts(np.ascontiguousarray(w, dtype=np.float64), fe=fe)
         return np.asarray(j0 + s)
 
@@ -477,19 +513,7 @@ def natural_frequencies(
     cg = np.maximum.accumulate(count(grid))
     ks = np.arange(1, n + 1)
     hi_idx = np.searchsorted(cg, ks, side="left")
-    lo = grid[hi_idx - 1].copy()
-    hi = grid[hi_idx].copy()
-    for _ in range(200):
-        active = (hi - lo) > rt * hi
-        if not active.any():
-            break
-        mid = 0.5 * (lo[active] + hi[active])
-        cm = count(mid)
-        above = cm >= ks[active]
-        lo_a, hi_a = lo[active], hi[active]
-        hi_a[above] = mid[above]
-        lo_a[~above] = mid[~above]
-        lo[active], hi[active] = lo_a, hi_a
+    lo, hi = wittrick_williams_bisect(count, ks, grid[hi_idx - 1], grid[hi_idx], rtol=rt)
     omega = 0.5 * (lo + hi)
     _warn_axial(core, float(omega.max()))
     return _shapes(robot, statics, core, omega, lo, hi, fe, rt, method, n_top)

@@ -10,7 +10,16 @@ from __future__ import annotations
 
 
 class CdprError(Exception):
-    """Base class of all cdpr_fast errors."""
+    """Base class of all cdpr_fast errors.
+
+    Attributes
+    ----------
+    cables : tuple of int
+        Indices of the cables the error is about (empty when it is about none, or unknown);
+        the message names them.
+    """
+
+    cables: tuple[int, ...] = ()
 
 
 class InvalidInputError(CdprError, ValueError):

@@ -1,4 +1,4 @@
-"""Platform poses: a position and a rotation vector (physics.md §1).
+"""Platform poses: a position and a rotation vector (docs/conventions.md).
 
 A pose ``X = (p, φ)`` places the platform frame in the world frame: ``p`` [m] is the position of
 the platform reference point and ``φ`` [rad] a rotation vector (axis times angle), so that
@@ -7,17 +7,18 @@ the platform reference point and ``φ`` [rad] a rotation vector (axis times angl
 Small pose increments ``δX = (δp, δθ)`` use a rotation vector ``δθ`` about the **world** axes:
 ``R_new = exp([δθ]×) R``. The pose error of ``X`` against a nominal ``X_d`` is the position
 difference and the rotation vector of ``R R_dᵀ``, which makes :meth:`Pose.error` the inverse of
-:meth:`Pose.compose_increment`.
+:meth:`Pose.compose_increment` (``docs/conventions.md#poses-and-the-rotation-vector``).
 
-The exponential map (Rodrigues) and the log map are implemented here in numpy, accurate to
-rounding for all angles: no cancellation near 0 (``sin θ/θ`` and ``(1 − cos θ)/θ²`` are formed
-without differences) and none near π (the log map goes through the quaternion with Shepperd's
-pivoting). SciPy is used only by the :class:`scipy.spatial.transform.Rotation` converters.
+The exponential map (Rodrigues) and the log map are SciPy's
+(:class:`scipy.spatial.transform.Rotation`: ``from_rotvec``/``as_matrix`` and
+``from_matrix``/``as_rotvec``), which go through the unit quaternion and are accurate to rounding
+for all angles: no cancellation near 0 (series of ``sin(θ/2)/θ`` and of ``atan``) and none near π
+(the matrix-to-quaternion step pivots on the largest of the trace and the diagonal).
+:func:`skew` is the one cross-product matrix of the package.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -69,71 +70,44 @@ def skew(v: ArrayLike) -> FloatArray:
 
     Parameters
     ----------
-    v : array_like, shape (3,)
-        Vector.
+    v : array_like, shape (3,) or (..., 3)
+        Vector, or a stack of vectors.
 
     Returns
     -------
-    numpy.ndarray, shape (3, 3)
-        Skew-symmetric matrix.
+    numpy.ndarray, shape (3, 3) or (..., 3, 3)
+        Skew-symmetric matrix of each vector.
     """
-    x, y, z = np.asarray(v, dtype=np.float64)
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    a = np.asarray(v, dtype=np.float64)
+    if a.shape[-1:] != (3,):
+        raise _input_error("v", f"expected shape (3,) or (..., 3), got {a.shape}")
+    x, y, z = a[..., 0], a[..., 1], a[..., 2]
+    out = np.zeros((*a.shape, 3))
+    out[..., 0, 1], out[..., 0, 2] = -z, y
+    out[..., 1, 0], out[..., 1, 2] = z, -x
+    out[..., 2, 0], out[..., 2, 1] = -y, x
+    return out
 
 
 def _exp(phi: FloatArray) -> FloatArray:
-    x, y, z = (float(c) for c in phi)
-    theta = math.hypot(x, y, z)
-    if theta == 0.0:
-        return np.eye(3)
-    if theta < 1e-4:  # Taylor series (next terms ~θ⁶/5040 < 1e-27); also safe for subnormal θ
-        t2 = theta * theta
-        a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0)
-        b = 0.5 - t2 / 24.0 * (1.0 - t2 / 30.0)
-    else:
-        a = math.sin(theta) / theta  # no cancellation: sin θ/θ is accurate for every θ > 0
-        half = 0.5 * theta
-        sinc_half = math.sin(half) / half
-        b = 0.5 * sinc_half * sinc_half  # (1 − cos θ)/θ² = ½ (sin(θ/2)/(θ/2))²
-    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    return np.eye(3) + a * k + b * (k @ k)
+    """Rotation matrix of a checked rotation vector (a new, writable array)."""
+    from scipy.spatial.transform import Rotation as _Rotation
+
+    return np.asarray(_Rotation.from_rotvec(np.array(phi)).as_matrix(), dtype=np.float64)
 
 
 def _log(r: FloatArray) -> FloatArray:
-    # Quaternion (w, x, y, z) by Shepperd's method: pivot on the largest of (trace, diagonal) so
-    # that the square root never sees cancellation, then angle = 2 atan2(|v|, w) with w >= 0.
-    r00, r01, r02 = float(r[0, 0]), float(r[0, 1]), float(r[0, 2])
-    r10, r11, r12 = float(r[1, 0]), float(r[1, 1]), float(r[1, 2])
-    r20, r21, r22 = float(r[2, 0]), float(r[2, 1]), float(r[2, 2])
-    trace = r00 + r11 + r22
-    pivot = max(trace, r00, r11, r22)
-    if pivot == trace:
-        w = 0.5 * math.sqrt(max(1.0 + trace, 0.0))
-        s = 0.25 / w
-        qx, qy, qz = (r21 - r12) * s, (r02 - r20) * s, (r10 - r01) * s
-    elif pivot == r00:
-        qx = 0.5 * math.sqrt(max(1.0 + r00 - r11 - r22, 0.0))
-        s = 0.25 / qx
-        w, qy, qz = (r21 - r12) * s, (r01 + r10) * s, (r02 + r20) * s
-    elif pivot == r11:
-        qy = 0.5 * math.sqrt(max(1.0 - r00 + r11 - r22, 0.0))
-        s = 0.25 / qy
-        w, qx, qz = (r02 - r20) * s, (r01 + r10) * s, (r12 + r21) * s
-    else:
-        qz = 0.5 * math.sqrt(max(1.0 - r00 - r11 + r22, 0.0))
-        s = 0.25 / qz
-        w, qx, qy = (r10 - r01) * s, (r02 + r20) * s, (r12 + r21) * s
-    if w < 0.0:
-        w, qx, qy, qz = -w, -qx, -qy, -qz
-    n = math.hypot(qx, qy, qz)
-    if n == 0.0:
-        return np.zeros(3)
-    if n < 1e-6 * w:  # series of 2 atan(n/w)/n (next term ~(n/w)⁴/5 < 1e-24)
-        ratio2 = (n / w) ** 2
-        scale = 2.0 / w * (1.0 - ratio2 / 3.0)
-    else:
-        scale = 2.0 * math.atan2(n, w) / n
-    return np.array([qx * scale + 0.0, qy * scale + 0.0, qz * scale + 0.0])
+    """Principal rotation vector (angle in [0, π]) of a checked 3×3 array, ``-0.0`` -> ``0.0``."""
+    from scipy.spatial.transform import Rotation as _Rotation
+
+    try:
+        rotation = _Rotation.from_matrix(np.array(r))
+    except ValueError as exc:  # SciPy refuses a non-positive determinant
+        det = float(np.linalg.det(r))
+        raise _input_error(
+            "matrix", f"not a proper rotation: det = {det:.12g} (expected +1)", det
+        ) from exc
+    return np.asarray(rotation.as_rotvec(), dtype=np.float64) + 0.0
 
 
 def rotation_matrix(rotation: ArrayLike) -> FloatArray:
@@ -176,7 +150,7 @@ def rotation_vector(matrix: ArrayLike) -> FloatArray:
     Raises
     ------
     InvalidInputError
-        If ``matrix`` is not a finite real 3×3 array.
+        If ``matrix`` is not a finite real 3×3 array, or its determinant is not positive.
     """
     return _log(_real_array("matrix", matrix, (3, 3)))
 
@@ -380,7 +354,7 @@ class Pose:
     # -- increments and errors --------------------------------------------------------------
 
     def error(self, nominal: Pose) -> tuple[FloatArray, FloatArray]:
-        """Pose error of this pose against a nominal one (physics.md §1).
+        """Pose error of this pose against a nominal one (docs/conventions.md#pose-error).
 
         Parameters
         ----------

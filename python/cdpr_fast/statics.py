@@ -13,8 +13,6 @@ Units: m, N, kg, rad. A pose is ``Pose(position, rotation_vector)`` or an array
 
 from __future__ import annotations
 
-import re
-import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal, cast
@@ -24,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .catenary import as_float_array, report_failures
-from .errors import STATUS_OK, CdprError, InvalidInputError
+from .errors import STATUS_OK, InvalidInputError
 from .pose import Pose
 from .robot import Robot
 
@@ -38,7 +36,10 @@ __all__ = [
     "forward_statics_batch",
     "inverse_statics",
     "inverse_statics_batch",
+    "load_of",
+    "pose_array",
     "pose_error",
+    "poses_array",
     "stiffness_matrix",
 ]
 
@@ -83,13 +84,32 @@ def core_robot(robot: Robot) -> Any:
                 for row in (np.zeros((3, 3)) if p.inertia is None else p.inertia)
             ],
             gravity=float(robot.gravity),
+            cable_names=list(robot.cable_names),
         )
         robot.__dict__["_core_robot"] = cached
     return cached
 
 
-def _pose_array(robot: Robot, pose: Pose | ArrayLike, name: str = "pose") -> FloatArray:
-    """A pose as ``[x, y, z, rx, ry, rz]``; checks a point platform has no rotation."""
+def pose_array(robot: Robot, pose: Pose | ArrayLike, name: str = "pose") -> FloatArray:
+    """A pose of ``robot`` as ``[x, y, z, rx, ry, rz]``, checked.
+
+    Parameters
+    ----------
+    robot : Robot
+    pose : Pose or array_like, shape (6,) or (3,)
+        Position [m] and rotation vector [rad] (``[x, y, z]`` for a point platform).
+    name : str, optional
+        Argument name for error messages.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6,)
+
+    Raises
+    ------
+    InvalidInputError
+        Wrong length, non-finite values, or a rotation for a point platform.
+    """
     if isinstance(pose, Pose):
         arr = np.concatenate([pose.position, pose.rotation])
     else:
@@ -107,11 +127,22 @@ def _pose_array(robot: Robot, pose: Pose | ArrayLike, name: str = "pose") -> Flo
     return np.ascontiguousarray(arr, dtype=np.float64)
 
 
-def _poses_array(robot: Robot, poses: Sequence[Pose] | ArrayLike) -> FloatArray:
+def poses_array(robot: Robot, poses: Sequence[Pose] | ArrayLike) -> FloatArray:
+    """Poses of ``robot`` as ``(n, 6)`` rows ``[x, y, z, rx, ry, rz]``, checked.
+
+    Parameters
+    ----------
+    robot : Robot
+    poses : sequence of Pose or array_like, shape (n, 6) or (n, 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 6)
+    """
     if isinstance(poses, Pose):
         poses = [poses]
     if isinstance(poses, (list, tuple)) and poses and isinstance(poses[0], Pose):
-        return np.stack([_pose_array(robot, p, f"poses[{i}]") for i, p in enumerate(poses)])
+        return np.stack([pose_array(robot, p, f"poses[{i}]") for i, p in enumerate(poses)])
     arr = as_float_array("poses", cast(ArrayLike, poses))
     if arr.ndim != 2 or arr.shape[1] not in (3, 6):
         raise _invalid("poses", f"expected shape (n, 6) or (n, 3), got {arr.shape}")
@@ -163,29 +194,6 @@ def load_of(robot: Robot, load: float | ArrayLike, name: str) -> tuple[float, Fl
     return 0.0, _wrench_array(robot, load, name)
 
 
-def _name_cables(robot: Robot, exc: CdprError) -> CdprError:
-    """The same error with the core's cable indices replaced by the cable names."""
-    names = robot.cable_names
-
-    def name(match: re.Match[str]) -> str:
-        i = int(match.group(1))
-        return f"cable {names[i]!r}" if 0 <= i < len(names) else match.group(0)
-
-    text = re.sub(r"cable (\d+)", name, str(exc))
-    text = re.sub(
-        r"cables\[(\d+)\]",
-        lambda mt: (
-            f"cables[{mt.group(1)}] ({names[int(mt.group(1))]!r})"
-            if int(mt.group(1)) < len(names)
-            else mt.group(0)
-        ),
-        text,
-    )
-    new = type(exc)(text)
-    new.__dict__.update(exc.__dict__)
-    return new
-
-
 def _check_model(name: str, model: str, allowed: tuple[str, ...]) -> None:
     if model not in allowed:
         raise _invalid(name, f"expected one of {', '.join(map(repr, allowed))}, got {model!r}")
@@ -230,6 +238,12 @@ class StaticsResult:
         External wrench on top of the platform weight.
     added_mass : float
         Mass added at the centre of mass [kg].
+    robot : Robot
+        The robot solved.
+    core : cdpr_fast._core.StaticsCore
+        The solved state kept on the Rust side (opaque): the stiffness, the mass matrix and the
+        dynamic stiffness start from it, so nothing is recomputed or rebuilt from the fields
+        above (which are copies of it).
     """
 
     pose: Pose
@@ -251,6 +265,7 @@ class StaticsResult:
     wrench: FloatArray
     added_mass: float
     robot: Robot = field(repr=False, compare=False)
+    core: Any = field(repr=False, compare=False)
 
 
 @dataclass(frozen=True)
@@ -299,21 +314,21 @@ class StaticsBatch:
         return np.asarray(self.status == STATUS_OK)
 
 
-def _batch(out: dict[str, Any], n: int, m: int, model: str) -> StaticsBatch:
+def _batch(out: dict[str, Any], model: str) -> StaticsBatch:
     return StaticsBatch(
-        poses=out["pose"].reshape(n, 6),
-        tensions=out["tensions"].reshape(n, m),
-        tensions_exit=out["tensions_exit"].reshape(n, m),
-        forces=out["forces"].reshape(n, m, 3),
-        unstrained_lengths=out["unstrained_lengths"].reshape(n, m),
-        fx=out["fx"].reshape(n, m),
-        fz=out["fz"].reshape(n, m),
+        poses=out["pose"],
+        tensions=out["tensions"],
+        tensions_exit=out["tensions_exit"],
+        forces=out["forces"],
+        unstrained_lengths=out["unstrained_lengths"],
+        fx=out["fx"],
+        fz=out["fz"],
         residual=out["residual"],
         nit=out["iterations"],
         stable=out["stable"],
-        at_min=out["at_min"].reshape(n, m),
-        at_max=out["at_max"].reshape(n, m),
-        slack=out["slack"].reshape(n, m),
+        at_min=out["at_min"],
+        at_max=out["at_max"],
+        slack=out["slack"],
         status=out["status"],
         messages=list(out["messages"]),
         model=model,
@@ -321,8 +336,9 @@ def _batch(out: dict[str, Any], n: int, m: int, model: str) -> StaticsBatch:
 
 
 def _single(
-    robot: Robot, b: StaticsBatch, wrench: FloatArray, added_mass: float, message: str
+    robot: Robot, core: Any, b: StaticsBatch, wrench: FloatArray, added_mass: float, message: str
 ) -> StaticsResult:
+    """The :class:`StaticsResult` of the state ``core`` whose columns are ``b`` (one item)."""
     return StaticsResult(
         pose=Pose(position=b.poses[0, :3], rotation=b.poses[0, 3:]),
         tensions=b.tensions[0],
@@ -343,6 +359,7 @@ def _single(
         wrench=wrench,
         added_mass=added_mass,
         robot=robot,
+        core=core,
     )
 
 
@@ -396,30 +413,19 @@ def inverse_statics(
     """
     _check_model("model", model, ("catenary", "spring"))
     core = core_robot(robot)
-    p = _pose_array(robot, pose)
+    p = pose_array(robot, pose)
     w = _wrench_array(robot, wrench)
     am = _mass(added_mass)
-    try:
-        out = _core.inverse_statics(
-            core,
-            p[None, :],
-            w[None, :],
-            np.array([am]),
-            model=model,
-            raise_errors=True,
+    state = _core.inverse_statics_one(core, p, w, am, model=model)
+    b = _batch(state.columns(), model)
+    msg = "solved"
+    if b.at_min[0].any() or b.at_max[0].any():
+        names = np.asarray(robot.cable_names)
+        msg = (
+            f"solved; at tension_min: {names[b.at_min[0]].tolist()}"
+            f", at tension_max: {names[b.at_max[0]].tolist()}"
         )
-    except CdprError as exc:
-        raise _name_cables(robot, exc) from None
-    b = _batch(out, 1, robot.m, model)
-    msg = (
-        "solved"
-        if not b.at_min[0].any() and not b.at_max[0].any()
-        else (
-            f"solved; at tension_min: {[robot.cable_names[i] for i in np.flatnonzero(b.at_min[0])]}"
-            f", at tension_max: {[robot.cable_names[i] for i in np.flatnonzero(b.at_max[0])]}"
-        )
-    )
-    return _single(robot, b, w, am, msg)
+    return _single(robot, state, b, w, am, msg)
 
 
 def inverse_statics_batch(
@@ -452,12 +458,12 @@ def inverse_statics_batch(
     """
     _check_model("model", model, ("catenary", "spring"))
     core = core_robot(robot)
-    p = _poses_array(robot, poses)
+    p = poses_array(robot, poses)
     n = p.shape[0]
     w = np.ascontiguousarray(np.broadcast_to(_wrench_array(robot, wrench), (n, 6)))
     am = np.full(n, _mass(added_mass))
     out = _core.inverse_statics(core, p, w, am, model=model, parallel=parallel, threads=threads)
-    b = _batch(out, n, robot.m, model)
+    b = _batch(out, model)
     report_failures(b.status, "inverse_statics_batch")
     return b
 
@@ -478,7 +484,7 @@ def _initial(robot: Robot, initial_pose: Pose | ArrayLike | None) -> FloatArray:
         if robot.home_pose is None:
             raise _invalid("initial_pose", "required: the robot has no home_pose")
         initial_pose = robot.home_pose
-    return _pose_array(robot, initial_pose, "initial_pose")
+    return pose_array(robot, initial_pose, "initial_pose")
 
 
 def forward_statics(
@@ -528,22 +534,14 @@ def forward_statics(
     l0 = _lengths(robot, unstrained_lengths)
     w = _wrench_array(robot, wrench)
     am = _mass(added_mass)
-    out = _core.forward_statics(
-        core,
-        l0,
-        w[None, :],
-        np.array([am]),
-        _initial(robot, initial_pose),
-        model=model,
-        raise_errors=True,
-    )
-    b = _batch(out, 1, robot.m, model)
+    state = _core.forward_statics_one(core, l0, w, am, _initial(robot, initial_pose), model=model)
+    b = _batch(state.columns(), model)
     msg = "equilibrium found" + (
         "" if b.stable[0] else " (unstable: stiffness not positive definite)"
     )
     if b.slack[0].any():
-        msg += f"; slack cables: {[robot.cable_names[i] for i in np.flatnonzero(b.slack[0])]}"
-    return _single(robot, b, w, am, msg)
+        msg += f"; slack cables: {np.asarray(robot.cable_names)[b.slack[0]].tolist()}"
+    return _single(robot, state, b, w, am, msg)
 
 
 def forward_statics_batch(
@@ -576,6 +574,24 @@ def forward_statics_batch(
     -------
     StaticsBatch
     """
+    b = _forward_batch(
+        robot, unstrained_lengths, wrenches, added_masses, model, initial_pose, parallel, threads
+    )
+    report_failures(b.status, "forward_statics_batch")
+    return b
+
+
+def _forward_batch(
+    robot: Robot,
+    unstrained_lengths: ArrayLike,
+    wrenches: ArrayLike | None,
+    added_masses: ArrayLike | None,
+    model: StaticsModel,
+    initial_pose: Pose | ArrayLike | None,
+    parallel: bool,
+    threads: int | None,
+) -> StaticsBatch:
+    """:func:`forward_statics_batch` without its warning (the caller reports failures)."""
     _check_model("model", model, ("catenary", "spring"))
     core = core_robot(robot)
     l0 = _lengths(robot, unstrained_lengths)
@@ -600,9 +616,7 @@ def forward_statics_batch(
         parallel=parallel,
         threads=threads,
     )
-    b = _batch(out, n, robot.m, model)
-    report_failures(b.status, "forward_statics_batch")
-    return b
+    return _batch(out, model)
 
 
 def stiffness_matrix(
@@ -631,20 +645,8 @@ def stiffness_matrix(
         rotation about world axes. Symmetric positive definite at a stable equilibrium.
     """
     _check_model("model", model, ("catenary", "spring", "spring-geometric"))
-    core = core_robot(robot)
     check_statics(robot, statics)
-    k = _core.stiffness_matrix(
-        core,
-        np.concatenate([statics.pose.position, statics.pose.rotation]),
-        np.ascontiguousarray(statics.fx),
-        np.ascontiguousarray(statics.fz),
-        np.ascontiguousarray(statics.unstrained_lengths),
-        np.ascontiguousarray(statics.wrench),
-        float(statics.added_mass),
-        statics_model=statics.model,
-        model=model,
-    )
-    return k.reshape(robot.dof, robot.dof)
+    return np.asarray(statics.core.stiffness(model))
 
 
 def check_statics(robot: Robot, statics: StaticsResult, *, catenary: bool = False) -> None:
@@ -757,7 +759,7 @@ def pose_error(
     _check_model("model", model, ("catenary", "spring"))
     core_robot(robot)  # validates the robot before anything else
     _check_model("commanded", commanded, ("catenary", "spring", "chord"))
-    p = _pose_array(robot, pose)
+    p = pose_array(robot, pose)
     masses, wrenches = _parse_loads(robot, loads)
     if commanded == "chord":
         pz = Pose(position=p[:3], rotation=p[3:])
@@ -765,11 +767,7 @@ def pose_error(
         l0 = np.linalg.norm(b_world - robot.exit_points, axis=1)
     else:
         l0 = inverse_statics(robot, p, model=commanded).unstrained_lengths
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        b = forward_statics_batch(
-            robot, l0, wrenches=wrenches, added_masses=masses, model=model, initial_pose=p
-        )
+    b = _forward_batch(robot, l0, wrenches, masses, model, p, True, None)
     nominal = Pose(position=p[:3], rotation=p[3:])
     n = masses.size
     dpos = np.full((n, 3), np.nan)
@@ -777,8 +775,7 @@ def pose_error(
     for k in np.flatnonzero(b.success):
         dp, dr = Pose(position=b.poses[k, :3], rotation=b.poses[k, 3:]).error(nominal)
         dpos[k], drot[k] = dp, dr
-    for w in caught:
-        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    report_failures(b.status, "pose_error")
     return PoseErrorResult(
         loads=list(loads),
         added_mass=masses,

@@ -9,12 +9,15 @@ blocks of the Cartesian stiffness (catenary and spring), the pose error under a 
 Wittrick–Williams, spring and sag-static by eigenvalues) and the number of clamped-cable modes
 below the first platform (sag-static) frequency. It runs locally, or on a Dask cluster with
 ``client=`` (chunks of poses per task, the robot sent once; identical results).
+
+The first DSM frequency of every pose of a chunk is found by the package's one
+Wittrick–Williams search, :func:`cdpr_fast.dynamics.wittrick_williams_bisect`, driving the
+batched counts of the chunk's DSMs (kept on the Rust side by the sweep), vectorised over poses.
 """
 
 from __future__ import annotations
 
-import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -24,16 +27,21 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .catenary import as_float_array, report_failures
-from .errors import STATUS_OK, InvalidInputError
+from .dynamics import wittrick_williams_bisect
+from .errors import STATUS_DEGENERATE, STATUS_NOT_CONVERGED, STATUS_OK, InvalidInputError
 from .pose import Pose
 from .robot import Robot
-from .statics import _poses_array, core_robot, load_of
+from .statics import core_robot, load_of, poses_array
 
 __all__ = ["PoseGrid", "SweepResult", "grid", "sweep"]
 
 FloatArray = NDArray[np.float64]
 QUANTITIES = ("statics", "stiffness", "pose_error", "frequency")
 PER_CABLE = ("tensions", "tensions_spring", "unstrained_lengths", "length_difference")
+RTOL_FREQUENCY = 1e-9
+"""Relative tolerance of the first DSM frequency of each pose (bisection width)."""
+MAX_DOUBLINGS = 60
+"""Doublings of the sag-static frequency tried to bracket the first DSM mode (2⁶⁰: no mode)."""
 
 
 _invalid = InvalidInputError.of
@@ -259,6 +267,48 @@ class SweepResult:
             )
 
 
+def _first_dsm_frequency(core: Any, omega_sag: FloatArray, ok: NDArray[np.bool_]) -> Any:
+    """First natural frequency of the DSM [rad/s] of each pose ``ok``, and its status.
+
+    Bracketed from the sag-static frequency (doubled until the count reaches 1), then bisected
+    to :data:`RTOL_FREQUENCY`; a pose whose count at zero frequency is not zero is an unstable
+    equilibrium (status degenerate), one never reaching a mode is not converged.
+    """
+    n = omega_sag.size
+    omega = np.full(n, np.nan)
+    status = np.zeros(n, np.int32)
+    items = np.flatnonzero(ok).astype(np.int64)
+
+    def count(w: FloatArray, entries: NDArray[np.intp]) -> NDArray[np.int64]:
+        j0, s = core.counts(items[entries], np.ascontiguousarray(w))
+        return np.asarray(j0 + s)
+
+    every = np.arange(items.size)
+    unstable = count(np.zeros(items.size), every) != 0
+    status[items[unstable]] = STATUS_DEGENERATE
+    hi = omega_sag[items].copy()
+    below = count(hi, every) < 1
+    for _ in range(MAX_DOUBLINGS):
+        below &= ~unstable
+        if not below.any():
+            break
+        idx = np.flatnonzero(below)
+        hi[idx] *= 2.0
+        below[idx] = count(hi[idx], idx) < 1
+    lost = below & ~unstable
+    status[items[lost]] = STATUS_NOT_CONVERGED
+    good = np.flatnonzero(~(unstable | lost))
+    lo, hi = wittrick_williams_bisect(
+        lambda w, e: count(w, good[e]),
+        np.ones(good.size, np.int64),
+        np.zeros(good.size),
+        hi[good],
+        rtol=RTOL_FREQUENCY,
+    )
+    omega[items[good]] = 0.5 * (lo + hi)
+    return omega, status
+
+
 def _run_chunk(
     robot: Robot,
     poses: FloatArray,
@@ -268,26 +318,38 @@ def _run_chunk(
     parallel: bool,
     threads: int | None,
 ) -> dict[str, Any]:
-    return dict(
-        _core.workspace_sweep(
-            core_robot(robot),
-            np.require(poses, np.float64, ["C", "A"]),
-            np.require(wrench, np.float64, ["C", "A"]),
-            added_mass,
-            parallel=parallel,
-            threads=threads,
-            **flags,
-        )
+    """Sweep one chunk of poses (locally or on a Dask worker): plain arrays, frequencies in Hz."""
+    core = _core.workspace_sweep(
+        core_robot(robot),
+        np.require(poses, np.float64, ["C", "A"]),
+        np.require(wrench, np.float64, ["C", "A"]),
+        added_mass,
+        parallel=parallel,
+        threads=threads,
+        **flags,
     )
-
-
-def _progress(done: int, total: int) -> None:
-    width = 30
-    filled = int(width * done / max(total, 1))
-    sys.stderr.write(f"\rsweep [{'#' * filled}{'.' * (width - filled)}] {done}/{total}")
-    if done >= total:
-        sys.stderr.write("\n")
-    sys.stderr.flush()
+    out = dict(core.columns())
+    freq_status = out.pop("frequency_status")
+    omega_dsm = np.full(poses.shape[0], np.nan)
+    omega_spring = out.pop("first_omega_spring")
+    omega_sag = out.pop("first_omega_sag_static")
+    cable_modes = out.pop("cable_modes_below_sag_static")
+    if flags["frequency"]:
+        ok = (out["status"] == STATUS_OK) & (freq_status == STATUS_OK)
+        omega_dsm, search_status = _first_dsm_frequency(core, omega_sag, ok)
+        failed = search_status != STATUS_OK
+        # A failed search fails the pose's frequencies as a whole, as any frequency failure.
+        freq_status = np.where(failed, search_status, freq_status)
+        for v in (omega_spring, omega_sag, cable_modes):
+            v[failed] = np.nan
+    hz = 0.5 / np.pi
+    out["first_frequency_dsm"] = omega_dsm * hz
+    out["first_frequency_spring"] = omega_spring * hz
+    out["first_frequency_sag_static"] = omega_sag * hz
+    out["cable_modes_below_first_platform_mode"] = cable_modes
+    out["pose_error_status"] = out["pose_error_status"].astype(np.float64)
+    out["frequency_status"] = freq_status.astype(np.float64)
+    return out
 
 
 def sweep(
@@ -297,7 +359,7 @@ def sweep(
     quantities: Sequence[str] = QUANTITIES,
     load: float | ArrayLike | None = None,
     parallel: bool = True,
-    progress: bool = True,
+    progress: Callable[[int, int], None] | None = None,
     threads: int | None = None,
     chunk: int = 2048,
     client: Any = None,
@@ -317,8 +379,10 @@ def sweep(
         wrench (6 numbers). Default: 10 % of the platform mass.
     parallel : bool, optional
         Use all cores (results are identical either way).
-    progress : bool, optional
-        Show a progress bar on stderr (only when it is a terminal).
+    progress : callable, optional
+        ``progress(done, total)``, called after each chunk with the numbers of chunks done and
+        in all (the library draws nothing; the command line draws a bar from it). ``None``
+        (or ``False``) reports nothing.
     threads : int, optional
         Worker threads (default: one per core).
     chunk : int, optional
@@ -336,10 +400,13 @@ def sweep(
         raise _invalid("quantities", f"unknown {bad}; expected some of {list(QUANTITIES)}")
     if not isinstance(chunk, (int, np.integer)) or chunk < 1:
         raise _invalid("chunk", f"expected a positive integer, got {chunk!r}")
+    if progress is not None and progress is not False and not callable(progress):
+        raise _invalid("progress", f"expected a callable(done, total) or None, got {progress!r}")
+    report = progress if callable(progress) else None
     core_robot(robot)
     shape = getattr(poses, "grid_shape", ())
     axes = getattr(poses, "axes", {})
-    p = _poses_array(robot, np.asarray(poses) if isinstance(poses, PoseGrid) else poses)
+    p = poses_array(robot, np.asarray(poses) if isinstance(poses, PoseGrid) else poses)
     if load is None:
         added, wrench = 0.1 * robot.platform.mass, np.zeros(6)
     else:
@@ -347,7 +414,6 @@ def sweep(
     flags = {q: q in quantities for q in ("stiffness", "pose_error", "frequency")}
     n = p.shape[0]
     bounds = [(a, min(a + chunk, n)) for a in range(0, n, chunk)] or [(0, 0)]
-    show = progress and sys.stderr.isatty()
     parts: list[dict[str, Any]] = []
     if client is not None:
         robot_future = client.scatter(robot, broadcast=True)
@@ -359,13 +425,13 @@ def sweep(
         ]
         for i, fut in enumerate(futures):
             parts.append(fut.result())
-            if show:
-                _progress(i + 1, len(futures))
+            if report is not None:
+                report(i + 1, len(futures))
     else:
         for i, (a, b) in enumerate(bounds):
             parts.append(_run_chunk(robot, p[a:b], wrench, added, flags, parallel, threads))
-            if show:
-                _progress(i + 1, len(bounds))
+            if report is not None:
+                report(i + 1, len(bounds))
     m = robot.m
     data: dict[str, FloatArray] = {}
     for key in parts[0]:
