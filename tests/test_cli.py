@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 from cdpr_fast import statics as S
 from cdpr_fast.cli import main
-from cdpr_fast.robot import Robot
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 ROBOT_FILES = sorted(EXAMPLES.glob("*.toml"))
@@ -20,11 +19,10 @@ COMMANDS = ["statics", "stiffness"]
 
 @pytest.mark.parametrize("command", COMMANDS)
 @pytest.mark.parametrize("path", ROBOT_FILES, ids=lambda p: p.stem)
-def test_subcommand_json_matches_the_api(command, path, capsys):
+def test_subcommand_json_matches_the_api(command, path, capsys, robots, home_statics):
     assert main([command, str(path), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    robot = Robot.from_toml(path)
-    st = S.inverse_statics(robot, robot.home_pose)
+    robot, st = robots[path.stem], home_statics[path.stem]
     if command == "statics":
         np.testing.assert_allclose(data["catenary"]["tensions"], st.tensions, rtol=1e-15)
         np.testing.assert_allclose(

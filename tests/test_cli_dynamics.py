@@ -18,10 +18,7 @@ matplotlib.use("Agg")
 import numpy as np
 import pytest
 from cdpr_fast import dynamics as D
-from cdpr_fast import statics as S
-from cdpr_fast._progress import ProgressBar
-from cdpr_fast.cli import MODE_METHODS, default_frf_band, default_workspace_box, main
-from cdpr_fast.robot import Robot
+from cdpr_fast.cli import MODE_METHODS, default_frf_band, default_workspace_box, main, progress_bar
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 ROBOT_FILES = sorted(EXAMPLES.glob("*.toml"))
@@ -43,10 +40,9 @@ def real_workspace():
 
 
 @pytest.mark.parametrize("path", ROBOT_FILES, ids=lambda p: p.stem)
-def test_modes_json_matches_the_api(path, capsys):
+def test_modes_json_matches_the_api(path, capsys, robots, home_statics):
     data, _ = run_json(["modes", str(path)], capsys)
-    robot = Robot.from_toml(path)
-    st = S.inverse_statics(robot, robot.home_pose)
+    robot, st = robots[path.stem], home_statics[path.stem]
     assert list(data["methods"]) == list(MODE_METHODS)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -59,12 +55,11 @@ def test_modes_json_matches_the_api(path, capsys):
     assert len(data["methods"]["dsm"]["frequencies"]) == 12
 
 
-def test_modes_options_and_table(capsys):
+def test_modes_options_and_table(capsys, r8, home_statics):
     data, _ = run_json(["modes", R8, "--fmax", "2.0"], capsys)
     for md in data["methods"].values():
         assert all(f <= 2.0 for f in md["frequencies"])
-    robot = Robot.from_toml(R8)
-    st = S.inverse_statics(robot, robot.home_pose)
+    robot, st = r8, home_statics["r8"]
     n_below = D.natural_frequencies(robot, st, fmax=2.0).frequencies.size
     assert len(data["methods"]["dsm"]["frequencies"]) == n_below
     data, _ = run_json(["modes", R8, "--n-modes", "3"], capsys)
@@ -75,11 +70,10 @@ def test_modes_options_and_table(capsys):
 
 
 @pytest.mark.parametrize("path", ROBOT_FILES, ids=lambda p: p.stem)
-def test_frf_json_matches_the_api(path, capsys):
+def test_frf_json_matches_the_api(path, capsys, robots, home_statics):
     args = ["frf", str(path), "--fmin", "0.2", "--fmax", "6", "--n", "300"]
     data, _ = run_json(args, capsys)
-    robot = Robot.from_toml(path)
-    st = S.inverse_statics(robot, robot.home_pose)
+    robot, st = robots[path.stem], home_statics[path.stem]
     f = np.linspace(0.2, 6.0, 300)
     h = D.frequency_response(robot, st, f).receptance[:, 2, 2]
     np.testing.assert_allclose(data["frequencies"], f, rtol=1e-14)
@@ -93,10 +87,9 @@ def test_frf_json_matches_the_api(path, capsys):
     assert data["peak_frequencies"]  # every example has a resonance in 0.2-6 Hz
 
 
-def test_frf_default_band_dof_and_table(capsys):
+def test_frf_default_band_dof_and_table(capsys, r8, home_statics):
     data, err = run_json(["frf", R8, "--dof", "5", "--n", "500"], capsys)
-    robot = Robot.from_toml(R8)
-    st = S.inverse_statics(robot, robot.home_pose)
+    robot, st = r8, home_statics["r8"]
     lo, hi = default_frf_band(robot, st)
     assert data["frequencies"][0] == lo and data["frequencies"][-1] == pytest.approx(hi)
     assert data["dof"] == 5 and err == ""  # the default band stays clear of axial modes
@@ -114,8 +107,7 @@ def test_frf_warning_is_one_line(capsys):
     assert "axial" in err
 
 
-def _workspace_checks(path, data, ws):
-    robot = Robot.from_toml(path)
+def _workspace_checks(robot, data, ws):
     bx, by = default_workspace_box(robot)
     poses = ws.grid(robot, x=(*bx, 3), y=(*by, 3), z=float(robot.home_pose.position[2]))
     res = ws.sweep(robot, poses, progress=False)
@@ -131,12 +123,12 @@ def _workspace_checks(path, data, ws):
 
 
 @pytest.mark.parametrize("path", ROBOT_FILES, ids=lambda p: p.stem)
-def test_workspace_json_matches_the_api(path, capsys):
+def test_workspace_json_matches_the_api(path, capsys, robots):
     ws = real_workspace()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         data, _ = run_json(["workspace", str(path), "--n", "3"], capsys)
-        _workspace_checks(path, data, ws)
+        _workspace_checks(robots[path.stem], data, ws)
 
 
 def test_workspace_grid_options_and_table(capsys):
@@ -152,7 +144,7 @@ def test_workspace_grid_options_and_table(capsys):
 
 
 @pytest.mark.parametrize("path", ROBOT_FILES, ids=lambda p: p.stem)
-def test_report_on_each_robot(path, tmp_path, capsys):
+def test_report_on_each_robot(path, tmp_path, capsys, home_statics):
     out_dir = tmp_path / path.stem
     data, _ = run_json(
         ["report", str(path), "--out", str(out_dir), "--workspace-shape", "3", "2"], capsys
@@ -162,8 +154,7 @@ def test_report_on_each_robot(path, tmp_path, capsys):
     assert {"index.html", "report.json", "robot.png", "frf.png"} <= set(data["files"])
     assert "workspace_frequency.png" in data["files"]
     saved = json.loads((out_dir / "report.json").read_text())
-    robot = Robot.from_toml(path)
-    st = S.inverse_statics(robot, robot.home_pose)
+    st = home_statics[path.stem]
     np.testing.assert_allclose(
         saved["statics"]["catenary"]["unstrained_lengths"], st.unstrained_lengths, rtol=1e-15
     )
@@ -233,15 +224,16 @@ def test_argument_errors_are_one_line(args, capsys):
 
 def test_progress_bar_only_when_enabled():
     quiet = io.StringIO()  # not a terminal
-    with ProgressBar(3, "job", stream=quiet) as bar:
-        bar.update(1)
-        bar.update(2, "done")
+    with progress_bar("job", stream=quiet) as bar:
+        assert bar is None  # what the library functions get: silent
     assert quiet.getvalue() == ""
     loud = io.StringIO()
-    with ProgressBar(4, "job", stream=loud, enabled=True) as bar:
-        bar.update(2, "half")
+    with progress_bar("job", stream=loud, enabled=True) as bar:
+        assert bar is not None
+        bar(1, 4)
+        bar(2, 4)
     text = loud.getvalue()
-    assert text.startswith("\rjob [") and "2/4" in text and "half" in text
+    assert text.startswith("\rjob") and "2/4" in text and "50%" in text
     assert text.endswith("\n")
 
 

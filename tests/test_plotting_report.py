@@ -21,17 +21,9 @@ from cdpr_fast import plotting as P
 from cdpr_fast import statics as S
 from cdpr_fast.errors import InvalidInputError
 from cdpr_fast.report import write_report
-from cdpr_fast.robot import Robot
 from matplotlib.axes import Axes
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 NAMES = ("r8", "cogiro", "fc8", "camera4")
-ROBOTS = {name: Robot.from_toml(EXAMPLES / f"{name}.toml") for name in NAMES}
-
-
-@pytest.fixture(scope="module")
-def solved():
-    return {n: S.inverse_statics(r, r.home_pose) for n, r in ROBOTS.items()}
 
 
 @pytest.fixture(autouse=True)
@@ -41,16 +33,16 @@ def _close_figures():
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_plot_robot_draws_cables_chords_and_platform(name, solved):
-    robot = ROBOTS[name]
-    ax = P.plot_robot(robot, solved[name], n=21)
+def test_plot_robot_draws_cables_chords_and_platform(name, home_statics, robots):
+    robot = robots[name]
+    ax = P.plot_robot(robot, home_statics[name], n=21)
     assert isinstance(ax, Axes) and ax.name == "3d"
     lines = ax.get_lines()
     solid = [ln for ln in lines if ln.get_linestyle() == "-" and len(ln.get_xdata()) == 21]
     dashed = [ln for ln in lines if ln.get_linestyle() == "--"]
     assert len(solid) == robot.m and len(dashed) == robot.m
     # Each profile runs from the exit point to the attachment.
-    b = solved[name].pose.transform(robot.attachments)
+    b = home_statics[name].pose.transform(robot.attachments)
     for i, ln in enumerate(solid):
         xyz = np.array(ln.get_data_3d()).T
         np.testing.assert_allclose(xyz[0], robot.exit_points[i], atol=1e-12)
@@ -58,8 +50,8 @@ def test_plot_robot_draws_cables_chords_and_platform(name, solved):
     ax.figure.canvas.draw()
 
 
-def test_plot_robot_spring_statics_draws_straight_cables(solved):
-    robot = ROBOTS["r8"]
+def test_plot_robot_spring_statics_draws_straight_cables(home_statics, robots):
+    robot = robots["r8"]
     st = S.inverse_statics(robot, robot.home_pose, model="spring")
     fig = plt.figure()
     ax3 = fig.add_subplot(projection="3d")
@@ -67,15 +59,15 @@ def test_plot_robot_spring_statics_draws_straight_cables(solved):
     assert not [ln for ln in ax3.get_lines() if ln.get_linestyle() == "--"]
 
 
-def test_plot_robot_rejects_2d_axes(solved):
+def test_plot_robot_rejects_2d_axes(home_statics, robots):
     _, ax = plt.subplots()
     with pytest.raises(InvalidInputError, match="3D"):
-        P.plot_robot(ROBOTS["r8"], solved["r8"], ax)
+        P.plot_robot(robots["r8"], home_statics["r8"], ax)
 
 
 @pytest.mark.parametrize("component", ["z", "norm", "x", "rotation", "ry"])
-def test_plot_pose_error_list_and_dict(component):
-    robot = ROBOTS["cogiro"]
+def test_plot_pose_error_list_and_dict(component, robots):
+    robot = robots["cogiro"]
     loads = [0.0, 10.0, 20.0]
     res = [
         S.pose_error(robot, robot.home_pose, loads, model=m, commanded=m)
@@ -91,8 +83,8 @@ def test_plot_pose_error_list_and_dict(component):
     ax2.figure.canvas.draw()
 
 
-def test_plot_pose_error_wrench_loads_and_bad_component():
-    robot = ROBOTS["r8"]
+def test_plot_pose_error_wrench_loads_and_bad_component(robots):
+    robot = robots["r8"]
     res = S.pose_error(robot, robot.home_pose, [[0, 0, -f, 0, 0, 0] for f in (0.0, 5.0, 10.0)])
     ax = P.plot_pose_error([res])
     np.testing.assert_allclose(ax.get_lines()[0].get_xdata(), [0.0, 5.0, 10.0])
@@ -102,8 +94,8 @@ def test_plot_pose_error_wrench_loads_and_bad_component():
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_plot_frequencies_and_mode_labels(name, solved):
-    robot, st = ROBOTS[name], solved[name]
+def test_plot_frequencies_and_mode_labels(name, home_statics, robots):
+    robot, st = robots[name], home_statics[name]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         modes = {
@@ -111,7 +103,7 @@ def test_plot_frequencies_and_mode_labels(name, solved):
             for m in ("spring", "spring-geometric", "sag-static", "dsm")
         }
     for md in modes.values():
-        labels = P.mode_labels(md)
+        labels = md.labels
         assert len(labels) == md.frequencies.size
         assert set(labels) <= {"platform", "cable"}
     ax = P.plot_frequencies(modes)
@@ -124,8 +116,8 @@ def test_plot_frequencies_and_mode_labels(name, solved):
     assert isinstance(P.plot_frequencies(list(modes.values())), Axes)
 
 
-def test_plot_frf_marks_modes(solved):
-    robot, st = ROBOTS["cogiro"], solved["cogiro"]
+def test_plot_frf_marks_modes(home_statics, robots):
+    robot, st = robots["cogiro"], home_statics["cogiro"]
     frf = D.frequency_response(robot, st, np.linspace(0.5, 10.0, 300))
     modes = D.natural_frequencies(robot, st, fmax=10.0)
     ax = P.plot_frf(frf, modes=modes)
@@ -191,9 +183,9 @@ def real_workspace():
     return ws
 
 
-def test_plot_workspace_slice_of_a_real_sweep():
+def test_plot_workspace_slice_of_a_real_sweep(robots):
     ws = real_workspace()
-    robot = ROBOTS["r8"]
+    robot = robots["r8"]
     poses = ws.grid(robot, x=(-0.5, 0.5, 3), y=(-0.5, 0.5, 4), z=1.0)
     res = ws.sweep(robot, poses, parallel=False)
     for q in ("first_frequency_dsm", "pose_error_catenary"):
@@ -227,8 +219,8 @@ def _check_page(index: Path) -> list[str]:
 
 
 @pytest.mark.parametrize("name", ["r8", "cogiro"])
-def test_report_writes_html_and_figures(name, tmp_path):
-    robot = ROBOTS[name]
+def test_report_writes_html_and_figures(name, tmp_path, robots, home_statics):
+    robot = robots[name]
     index = write_report(robot, tmp_path / "out", workspace_shape=(3, 3))
     assert index == tmp_path / "out" / "index.html" and index.is_file()
     refs = _check_page(index)
@@ -244,7 +236,7 @@ def test_report_writes_html_and_figures(name, tmp_path):
     for png in pngs:
         assert (index.parent / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     data = json.loads((index.parent / "report.json").read_text())
-    st = S.inverse_statics(robot, robot.home_pose)
+    st = home_statics[name]
     np.testing.assert_allclose(data["statics"]["catenary"]["tensions"], st.tensions, rtol=1e-15)
     assert len(data["workspace"]["status_frequency"]) == 9
     html = index.read_text()
@@ -252,15 +244,21 @@ def test_report_writes_html_and_figures(name, tmp_path):
         assert section in html or section.lower() in html.lower()
 
 
-def test_report_with_the_real_workspace(tmp_path):
+def test_report_with_the_real_workspace(tmp_path, robots):
     real_workspace()
-    index = write_report(ROBOTS["cogiro"], tmp_path, workspace_shape=(4, 3))
+    calls = []
+    index = write_report(
+        robots["cogiro"], tmp_path, workspace_shape=(4, 3), progress=lambda *a: calls.append(a)
+    )
     refs = _check_page(index)
     assert "workspace_frequency.png" in refs and "workspace_pose_error.png" in refs
+    # Progress through the callback: steps done of their total, ending at the total.
+    done = [d for d, _ in calls]
+    assert calls[0][0] == 0 and done == sorted(done) and calls[-1][0] == calls[-1][1]
 
 
-def test_report_bad_input(tmp_path):
-    robot = ROBOTS["r8"]
+def test_report_bad_input(tmp_path, robots):
+    robot = robots["r8"]
     with pytest.raises(InvalidInputError, match="loads"):
         write_report(robot, tmp_path, loads=[-1.0])
     with pytest.raises(InvalidInputError, match="n_modes"):

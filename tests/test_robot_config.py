@@ -152,8 +152,7 @@ def test_example_loads_and_round_trips(path: Path, tmp_path: Path) -> None:
     assert again.to_toml_string() == robot.to_toml_string()
 
 
-def test_r8_values() -> None:
-    r8 = Robot.from_toml(EXAMPLES / "r8.toml")
+def test_r8_values(r8: Robot) -> None:
     assert (r8.name, r8.m, r8.dof, r8.gravity) == ("R8", 8, 6, 9.81)
     expected_a = [
         (-2.0, -1.8, 3.0), (-1.8, -2.0, 3.0), (1.8, -2.0, 3.0), (2.0, -1.8, 3.0),
@@ -177,8 +176,8 @@ def test_r8_values() -> None:
     assert r8.cable_names == tuple(f"c{i}" for i in range(1, 9))
 
 
-def test_cogiro_values() -> None:
-    cg = Robot.from_toml(EXAMPLES / "cogiro.toml")
+def test_cogiro_values(cogiro: Robot) -> None:
+    cg = cogiro
     assert cg.m == 8
     np.testing.assert_allclose(cg.axial_stiffness, 100e9 * 8.2051e-6, rtol=1e-15)
     assert np.all(cg.linear_density == 0.064)
@@ -209,11 +208,10 @@ def straight_cable_structure(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
     return w, np.concatenate([f, np.cross(com, f)])
 
 
-def test_fc8_is_fully_constrained_at_home() -> None:
+def test_fc8_is_fully_constrained_at_home(fc8: Robot) -> None:
     """Straight-cable check: rank 6, a positive null vector, positive tensions for the weight."""
     from scipy.optimize import linprog
 
-    fc8 = Robot.from_toml(EXAMPLES / "fc8.toml")
     assert (fc8.m, fc8.dof) == (8, 6)
     assert np.sum(fc8.exit_points[:, 2] > 2.0) == 4  # 4 upper, 4 lower exit points
     w, wrench = straight_cable_structure(fc8)
@@ -230,8 +228,8 @@ def test_fc8_is_fully_constrained_at_home() -> None:
     assert res.status == 0
 
 
-def test_camera4_is_a_point_robot() -> None:
-    cam = Robot.from_toml(EXAMPLES / "camera4.toml")
+def test_camera4_is_a_point_robot(camera4: Robot) -> None:
+    cam = camera4
     assert (cam.m, cam.dof, cam.platform.kind) == (4, 3, "point")
     assert cam.platform.inertia is None
     assert np.array_equal(cam.attachments, np.zeros((4, 3)))

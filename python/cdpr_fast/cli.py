@@ -3,9 +3,13 @@
 Each subcommand reads a robot TOML file, takes ``--pose x y z [rx ry rz]`` (default: the file's
 ``home_pose``), prints a readable table, or JSON with ``--json``. Errors are one line on stderr
 and exit code 2; warnings of the analyses are one line each on stderr. Long work (``workspace``,
-``report``) shows a progress bar on stderr when it is a terminal.
+``report``) shows a progress bar (tqdm) on stderr when it is a terminal.
 
 Subcommands: ``statics``, ``stiffness``, ``modes``, ``frf``, ``workspace``, ``report``.
+
+This module only parses arguments and prints: the numbers come from :mod:`cdpr_fast.analysis`
+(re-exported here: :func:`statics_data`, :func:`modes_data`, ...), the report from
+:func:`cdpr_fast.report.write_report`.
 """
 
 from __future__ import annotations
@@ -15,37 +19,96 @@ import json
 import sys
 import time
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Literal, NoReturn
+from typing import Any, NoReturn, TextIO
 
 import numpy as np
 
 from . import __version__
+from .analysis import (
+    MODE_METHODS,
+    STIFFNESS_MODELS,
+    ProgressCallback,
+    default_frf_band,
+    default_workspace_box,
+    frf_data,
+    jsonable,
+    modes_data,
+    statics_data,
+    stiffness_data,
+    workspace_data,
+)
 from .errors import CdprError, InvalidInputError
 from .pose import Pose
+from .report import write_report
 from .robot import Robot
 
 __all__ = [
     "COMMANDS",
+    "MODE_METHODS",
     "build_parser",
     "default_frf_band",
     "default_workspace_box",
     "frf_data",
     "main",
     "modes_data",
+    "progress_bar",
     "statics_data",
     "stiffness_data",
     "workspace_data",
 ]
 
-MODE_METHODS: tuple[Literal["spring", "spring-geometric", "sag-static", "dsm"], ...] = (
-    "spring",
-    "spring-geometric",
-    "sag-static",
-    "dsm",
-)
-"""Methods of ``cdpr-fast modes`` (and of the report), in table order."""
+
+@contextmanager
+def progress_bar(
+    label: str, *, unit: str = "step", stream: TextIO | None = None, enabled: bool | None = None
+) -> Iterator[ProgressCallback | None]:
+    """A tqdm progress bar, as the ``progress(done, total)`` callback of long work.
+
+    Parameters
+    ----------
+    label : str
+        Text before the bar.
+    unit : str, optional
+        What is counted (shown in the rate).
+    stream : file-like, optional
+        Where to draw (default ``sys.stderr``).
+    enabled : bool, optional
+        Draw at all; default: only when ``stream`` is a terminal (logs and pipes never get
+        carriage returns).
+
+    Yields
+    ------
+    callable (done, total) or None
+        The callback that redraws the bar (None when disabled: pass it on, it means silent).
+        The bar is closed (its line ended) on exit.
+    """
+    out = sys.stderr if stream is None else stream
+    if enabled is None:
+        isatty = getattr(out, "isatty", None)
+        enabled = bool(isatty()) if callable(isatty) else False
+    if not enabled:
+        yield None
+        return
+    from tqdm import tqdm
+
+    bars: list[Any] = []  # the bar, made at the first call (when the total is known)
+
+    def update(done: int, total: int) -> None:
+        if not bars:
+            bars.append(tqdm(total=total, desc=label, file=out, unit=unit, leave=True))
+        bar = bars[0]
+        if bar.total != total:
+            bar.total = total
+        bar.update(done - bar.n)
+
+    try:
+        yield update
+    finally:
+        for bar in bars:
+            bar.close()
 
 
 def _pose(robot: Robot, values: Sequence[float] | None) -> Pose:
@@ -66,52 +129,6 @@ def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]], floatfmt: str 
     line = "  ".join(h.rjust(w) for h, w in zip(headers, widths, strict=True))
     body = ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells]
     return "\n".join([line, "-" * len(line), *body])
-
-
-def _jsonable(value: Any) -> Any:
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, dict):
-        return {k: _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, (np.floating, float)):
-        f = float(value)
-        return f if np.isfinite(f) else None
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
-
-
-def statics_data(robot: Robot, pose: Pose) -> dict[str, Any]:
-    """Inverse statics of both models at ``pose`` (the data behind ``cdpr-fast statics``)."""
-    from .statics import inverse_statics
-
-    cat = inverse_statics(robot, pose, model="catenary")
-    spr = inverse_statics(robot, pose, model="spring")
-    return {
-        "robot": robot.name,
-        "pose": pose.as_array(),
-        "cables": list(robot.cable_names),
-        "catenary": {
-            "tensions": cat.tensions,
-            "tensions_exit": cat.tensions_exit,
-            "unstrained_lengths": cat.unstrained_lengths,
-            "at_min": cat.at_min,
-            "at_max": cat.at_max,
-            "residual": cat.residual,
-            "nit": cat.nit,
-        },
-        "spring": {
-            "tensions": spr.tensions,
-            "unstrained_lengths": spr.unstrained_lengths,
-            "at_min": spr.at_min,
-            "at_max": spr.at_max,
-            "residual": spr.residual,
-        },
-    }
 
 
 def _cmd_statics(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
@@ -150,32 +167,17 @@ def _cmd_statics(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[di
     return d, text
 
 
-def stiffness_data(robot: Robot, pose: Pose) -> dict[str, Any]:
-    """Cartesian stiffness of the three models at ``pose`` (behind ``cdpr-fast stiffness``)."""
-    from .statics import inverse_statics, stiffness_matrix
-
-    cat = inverse_statics(robot, pose, model="catenary")
-    out: dict[str, Any] = {"robot": robot.name, "pose": pose.as_array()}
-    for model in ("catenary", "spring", "spring-geometric"):
-        k = stiffness_matrix(robot, cat, model=model)
-        out[model] = {"matrix": k, "eigenvalues": np.linalg.eigvalsh(0.5 * (k + k.T))}
-    return out
-
-
 def _cmd_stiffness(
     robot: Robot, pose: Pose, args: argparse.Namespace
 ) -> tuple[dict[str, Any], str]:
     d = stiffness_data(robot, pose)
     labels = ["x", "y", "z", "rx", "ry", "rz"][: robot.dof]
     rows = [
-        [lab, *(float(d[m]["matrix"][i, i]) for m in ("catenary", "spring", "spring-geometric"))]
+        [lab, *(float(d[m]["matrix"][i, i]) for m in STIFFNESS_MODELS)]
         for i, lab in enumerate(labels)
     ]
     eig = [
-        [
-            f"λ{i + 1}",
-            *(float(d[m]["eigenvalues"][i]) for m in ("catenary", "spring", "spring-geometric")),
-        ]
+        [f"λ{i + 1}", *(float(d[m]["eigenvalues"][i]) for m in STIFFNESS_MODELS)]
         for i in range(robot.dof)
     ]
     head = ["", "catenary", "spring", "spring-geom."]
@@ -188,49 +190,6 @@ def _cmd_stiffness(
 
 
 # -- modes ------------------------------------------------------------------------------------
-
-
-def modes_data(
-    robot: Robot, pose: Pose, *, n_modes: int | None = 12, fmax: float | None = None
-) -> dict[str, Any]:
-    """Natural frequencies by the four methods (the data behind ``cdpr-fast modes``).
-
-    Parameters
-    ----------
-    robot : Robot
-    pose : Pose
-    n_modes : int, optional
-        Lowest modes of each method (the static-stiffness methods have at most ``dof``).
-    fmax : float, optional
-        Only modes below this frequency [Hz].
-
-    Returns
-    -------
-    dict
-        ``methods[method]`` with ``frequencies`` [Hz], ``multiplicity``, ``labels`` (one per
-        frequency, see :func:`cdpr_fast.plotting.mode_labels`) and ``cable_energy_share``.
-    """
-    from .dynamics import natural_frequencies
-    from .plotting import mode_labels
-    from .statics import inverse_statics
-
-    cat = inverse_statics(robot, pose, model="catenary")
-    out: dict[str, Any] = {
-        "robot": robot.name,
-        "pose": pose.as_array(),
-        "n_modes": n_modes,
-        "fmax": fmax,
-        "methods": {},
-    }
-    for method in MODE_METHODS:
-        md = natural_frequencies(robot, cat, method=method, n_modes=n_modes, fmax=fmax)
-        out["methods"][method] = {
-            "frequencies": md.frequencies,
-            "multiplicity": md.multiplicity,
-            "labels": mode_labels(md),
-            "cable_energy_share": md.cable_energy_share,
-        }
-    return out
 
 
 def _cmd_modes(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
@@ -280,95 +239,6 @@ def _opts_modes(p: argparse.ArgumentParser) -> None:
 # -- frf --------------------------------------------------------------------------------------
 
 
-def default_frf_band(robot: Robot, statics: Any) -> tuple[float, float]:
-    """Default FRF band [Hz]: from 0 to 1.2 × the highest spring-geometric natural frequency.
-
-    The top is capped at 20 % of the lowest first axial frequency of the cables, where the DSM's
-    neglect of axial inertia starts to matter (error ~ (ω/ω_ax)² = 4 %).
-
-    Parameters
-    ----------
-    robot : Robot
-    statics : StaticsResult
-        Catenary statics solution.
-
-    Returns
-    -------
-    (float, float)
-        ``(fmin, fmax)`` [Hz].
-    """
-    from .dynamics import AXIAL_WARNING_RATIO, dsm_core, natural_frequencies
-
-    sg = natural_frequencies(robot, statics, method="spring-geometric")
-    w_ax = float(np.min(dsm_core(robot, statics).cable_parameters()["axial_frequency"]))
-    top = min(1.2 * float(sg.frequencies.max()), 0.99 * AXIAL_WARNING_RATIO * w_ax / (2 * np.pi))
-    return 0.0, top
-
-
-def frf_data(
-    robot: Robot,
-    pose: Pose,
-    *,
-    fmin: float | None = None,
-    fmax: float | None = None,
-    n: int = 4000,
-    dof: int = 2,
-    damping: float = 0.01,
-) -> dict[str, Any]:
-    """Direct receptance ``H_jj`` of the DSM model and its peaks (behind ``cdpr-fast frf``).
-
-    Parameters
-    ----------
-    robot : Robot
-    pose : Pose
-    fmin, fmax : float, optional
-        Band [Hz] (default :func:`default_frf_band`).
-    n : int, optional
-        Number of frequencies, evenly spaced.
-    dof : int, optional
-        Degree of freedom j (0, 1, 2 = x, y, z; 3, 4, 5 = rotations).
-    damping : float, optional
-        Loss factor of the cables.
-
-    Returns
-    -------
-    dict
-        ``frequencies`` [Hz], ``receptance`` (``real``, ``imag``) and ``magnitude`` of
-        ``H_jj`` [m/N or rad/(N m)], ``peak_frequencies`` [Hz] and ``peak_magnitudes``.
-    """
-    from scipy.signal import find_peaks
-
-    from .dynamics import frequency_response
-    from .statics import inverse_statics
-
-    if not 0 <= dof < robot.dof:
-        raise InvalidInputError(f"--dof: expected 0..{robot.dof - 1} for {robot.name}, got {dof}")
-    if n < 3:
-        raise InvalidInputError(f"--n: expected at least 3 frequencies, got {n}")
-    cat = inverse_statics(robot, pose, model="catenary")
-    lo, hi = default_frf_band(robot, cat)
-    lo = lo if fmin is None else fmin
-    hi = hi if fmax is None else fmax
-    if not (np.isfinite(lo) and np.isfinite(hi) and 0 <= lo < hi):
-        raise InvalidInputError(f"--fmin/--fmax: expected 0 <= fmin < fmax, got {lo}, {hi}")
-    f = np.linspace(lo, hi, n)
-    frf = frequency_response(robot, cat, f, damping=damping)
-    h = frf.receptance[:, dof, dof]
-    mag = np.abs(h)
-    peaks, _ = find_peaks(np.log10(mag), prominence=0.01)
-    return {
-        "robot": robot.name,
-        "pose": pose.as_array(),
-        "dof": dof,
-        "damping": damping,
-        "frequencies": frf.frequencies,
-        "receptance": {"real": h.real, "imag": h.imag},
-        "magnitude": mag,
-        "peak_frequencies": frf.frequencies[peaks],
-        "peak_magnitudes": mag[peaks],
-    }
-
-
 def _cmd_frf(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     d = frf_data(
         robot,
@@ -414,38 +284,6 @@ def _opts_frf(p: argparse.ArgumentParser) -> None:
 # -- workspace --------------------------------------------------------------------------------
 
 
-def default_workspace_box(
-    robot: Robot, fraction: float = 0.6
-) -> tuple[tuple[float, float], tuple[float, float]]:
-    """Default x and y ranges of a workspace map [m].
-
-    The box centred on the exit points' footprint, ``fraction`` of its half-width each way.
-
-    Parameters
-    ----------
-    robot : Robot
-    fraction : float, optional
-
-    Returns
-    -------
-    ((float, float), (float, float))
-        ``(x_lo, x_hi), (y_lo, y_hi)``.
-    """
-    a = robot.exit_points
-    lo, hi = a[:, :2].min(axis=0), a[:, :2].max(axis=0)
-    c, half = 0.5 * (lo + hi), 0.5 * (hi - lo) * fraction
-    return (float(c[0] - half[0]), float(c[0] + half[0])), (
-        float(c[1] - half[1]),
-        float(c[1] + half[1]),
-    )
-
-
-def _workspace_module() -> Any:
-    from . import workspace
-
-    return workspace
-
-
 def _axis_range(name: str, values: Sequence[float] | None, default: Any) -> Any:
     if values is None:
         return default
@@ -454,88 +292,6 @@ def _axis_range(name: str, values: Sequence[float] | None, default: Any) -> Any:
     if len(values) != 3 or values[2] != int(values[2]) or values[2] < 1:
         raise InvalidInputError(f"--{name}: expected LO HI N (N a positive integer) or one value")
     return (float(values[0]), float(values[1]), int(values[2]))
-
-
-def workspace_data(
-    robot: Robot,
-    pose: Pose,
-    *,
-    x: Any = None,
-    y: Any = None,
-    z: Any = None,
-    n: int = 9,
-    quantities: Sequence[str] | None = None,
-    load: Any = None,
-    progress: bool = False,
-) -> tuple[dict[str, Any], Any]:
-    """Sweep a grid of poses (behind ``cdpr-fast workspace``).
-
-    Parameters
-    ----------
-    robot : Robot
-    pose : Pose
-        Its rotation is the grid's orientation and its height the default z.
-    x, y, z : (lo, hi, n) or float, optional
-        Grid axes [m] (default: :func:`default_workspace_box` with ``n`` points, z at the pose).
-    n : int, optional
-        Points per default axis.
-    quantities : sequence of str, optional
-        Passed to :func:`cdpr_fast.workspace.sweep` (default: all).
-    load : float or array_like, optional
-        Passed to :func:`cdpr_fast.workspace.sweep`.
-    progress : bool, optional
-        Show the sweep's progress bar.
-
-    Returns
-    -------
-    dict, SweepResult
-        Summary (per scalar quantity: count of finite values, min, median, max; status
-        counts) with the arrays, and the sweep result itself.
-    """
-    from .errors import STATUS_MESSAGES
-
-    ws = _workspace_module()
-    bx, by = default_workspace_box(robot)
-    gx = (bx[0], bx[1], n) if x is None else x
-    gy = (by[0], by[1], n) if y is None else y
-    gz = float(pose.position[2]) if z is None else z
-    poses = ws.grid(robot, x=gx, y=gy, z=gz, rotation=tuple(float(v) for v in pose.rotation))
-    kwargs: dict[str, Any] = {"parallel": True, "progress": progress}
-    if quantities is not None:
-        kwargs["quantities"] = tuple(quantities)
-    if load is not None:
-        kwargs["load"] = load
-    res = ws.sweep(robot, poses, **kwargs)
-    status = np.asarray(res.status)
-    codes, counts = np.unique(status, return_counts=True)
-    summary: dict[str, Any] = {}
-    for name in res.data:
-        v = np.asarray(res.data[name])
-        if v.ndim != 1 or v.dtype.kind not in "biuf":
-            continue
-        v = v.astype(float)
-        ok = np.isfinite(v)
-        summary[name] = {
-            "finite": int(ok.sum()),
-            "min": float(v[ok].min()) if ok.any() else float("nan"),
-            "median": float(np.median(v[ok])) if ok.any() else float("nan"),
-            "max": float(v[ok].max()) if ok.any() else float("nan"),
-        }
-    d = {
-        "robot": robot.name,
-        "grid": {"x": gx, "y": gy, "z": gz, "rotation": pose.rotation},
-        "grid_shape": getattr(res, "grid_shape", None),
-        "n_poses": int(status.size),
-        "status_counts": {
-            STATUS_MESSAGES.get(int(c), f"status {int(c)}"): int(k)
-            for c, k in zip(codes, counts, strict=True)
-        },
-        "summary": summary,
-        "poses": np.asarray(res.poses),
-        "status": status,
-        "data": {k: np.asarray(v) for k, v in res.data.items()},
-    }
-    return d, res
 
 
 def _cmd_workspace(
@@ -551,17 +307,18 @@ def _cmd_workspace(
         load = float(args.load[0]) if len(args.load) == 1 else list(args.load)
     if args.n < 1:
         raise InvalidInputError(f"--n: expected a positive integer, got {args.n}")
-    d, _ = workspace_data(
-        robot,
-        pose,
-        x=_axis_range("x", args.x, None),
-        y=_axis_range("y", args.y, None),
-        z=_axis_range("z", args.z, None),
-        n=args.n,
-        quantities=args.quantities,
-        load=load,
-        progress=sys.stderr.isatty(),
-    )
+    with progress_bar("sweep", unit="chunk") as progress:
+        d, _ = workspace_data(
+            robot,
+            pose,
+            x=_axis_range("x", args.x, None),
+            y=_axis_range("y", args.y, None),
+            z=_axis_range("z", args.z, None),
+            n=args.n,
+            quantities=args.quantities,
+            load=load,
+            progress=progress,
+        )
     rows = [
         [name, s["finite"], s["min"], s["median"], s["max"]] for name, s in d["summary"].items()
     ]
@@ -607,19 +364,18 @@ def _opts_workspace(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_report(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from .report import write_report
-
     t0 = time.perf_counter()
     shape = None if args.no_workspace else tuple(args.workspace_shape)
-    index = write_report(
-        robot,
-        args.out,
-        pose=pose,
-        loads=args.loads,
-        n_modes=args.n_modes,
-        workspace_shape=shape,
-        progress=sys.stderr.isatty(),
-    )
+    with progress_bar(f"report {robot.name}") as progress:
+        index = write_report(
+            robot,
+            args.out,
+            pose=pose,
+            loads=args.loads,
+            n_modes=args.n_modes,
+            workspace_shape=shape,
+            progress=progress,
+        )
     seconds = time.perf_counter() - t0
     files = sorted(p.name for p in index.parent.iterdir() if p.is_file())
     d = {"robot": robot.name, "index": str(index), "files": files, "seconds": seconds}
@@ -726,7 +482,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             seen.add(msg)
             print(msg, file=sys.stderr)
     if args.json:
-        print(json.dumps(_jsonable(data), indent=1))
+        print(json.dumps(jsonable(data), indent=1))
     else:
         print(text)
     return 0

@@ -3,7 +3,8 @@
 matplotlib is imported only inside the functions. Each function draws on ``ax`` (or on new axes
 of a new figure when ``ax`` is None), returns the Axes and never calls ``plt.show()``. No physics
 is computed here: every function plots results of :mod:`cdpr_fast.statics`,
-:mod:`cdpr_fast.dynamics` or :mod:`cdpr_fast.workspace`.
+:mod:`cdpr_fast.dynamics` or :mod:`cdpr_fast.workspace` (cable profiles from
+:func:`cdpr_fast.analysis.cable_profiles`).
 
 Units on the axes: positions in m, pose errors in mm (mrad for rotations), frequencies in Hz,
 receptances in m/N (translations) or rad/(N m) (rotations).
@@ -28,7 +29,6 @@ if TYPE_CHECKING:
 
 __all__ = [
     "QUANTITY_UNITS",
-    "mode_labels",
     "plot_frequencies",
     "plot_frf",
     "plot_pose_error",
@@ -69,55 +69,7 @@ def _new_axes(projection: str | None = None) -> Axes:
     return fig.add_subplot(projection=projection) if projection else fig.add_subplot()
 
 
-def mode_labels(modes: Modes) -> list[str]:
-    """Labels of every frequency of ``modes``, one per entry of ``modes.frequencies``.
-
-    :class:`~cdpr_fast.dynamics.Modes` gives one label per mode; should a result carry fewer
-    labels than frequencies (a group of repeated frequencies larger than the platform's degrees
-    of freedom, as older versions produced), the missing ones are cable modes (the platform has
-    at most ``dof`` independent motions, so the others keep it at rest) and are labelled
-    ``"cable"`` here.
-
-    Parameters
-    ----------
-    modes : Modes
-
-    Returns
-    -------
-    list of str
-        ``"platform"`` or ``"cable"`` for each frequency.
-    """
-    labels = list(modes.labels)
-    n = int(np.asarray(modes.frequencies).size)
-    return labels[:n] + ["cable"] * max(0, n - len(labels))
-
-
 # -- the robot --------------------------------------------------------------------------------
-
-
-def _cable_profiles(robot: Robot, statics: StaticsResult, n: int) -> FloatArray:
-    """World points (m, n, 3) along each cable of a catenary solution, from its stored forces."""
-    from .catenary import profile
-
-    a = robot.exit_points
-    b = statics.pose.transform(robot.attachments)
-    d = b - a
-    xh = np.hypot(d[:, 0], d[:, 1])
-    u = np.zeros_like(d)
-    u[:, 0] = 1.0  # any horizontal direction for a vertical cable (fx = 0 there)
-    nz = xh > 0
-    u[nz, :2] = d[nz, :2] / xh[nz, None]
-    pts = profile(
-        statics.fx,
-        statics.fz,
-        statics.unstrained_lengths,
-        robot.weight_per_length,
-        robot.axial_stiffness,
-        n=n,
-    )
-    world = a[:, None, :] + pts[..., 0:1] * u[:, None, :]
-    world[..., 2] += pts[..., 1]
-    return np.asarray(world)
 
 
 def _platform_edges(points: FloatArray) -> list[tuple[int, int]]:
@@ -188,6 +140,7 @@ def plot_robot(
     InvalidInputError
         ``ax`` is not a 3D Axes, or ``n < 2``.
     """
+    from .analysis import cable_profiles
     from .statics import StaticsResult
 
     if not isinstance(statics, StaticsResult):
@@ -200,7 +153,7 @@ def plot_robot(
     a = robot.exit_points
     b = statics.pose.transform(robot.attachments)
     if statics.model == "catenary":
-        prof = _cable_profiles(robot, statics, n)
+        prof = cable_profiles(robot, statics, n)
     else:
         if not isinstance(n, (int, np.integer)) or n < 2:
             raise _invalid("n", f"expected an integer >= 2, got {n!r}")
@@ -340,8 +293,8 @@ def plot_frequencies(
     modes : mapping method label -> Modes, or sequence of Modes
         From :func:`cdpr_fast.dynamics.natural_frequencies` (a sequence is labelled by each
         result's ``method``). Each frequency is a short horizontal bar in its method's column:
-        platform modes long and blue, cable modes short and red (labels from
-        :func:`mode_labels`); a repeated frequency carries its multiplicity.
+        platform modes long and blue, cable modes short and red (each result's ``labels``); a
+        repeated frequency carries its multiplicity.
     ax : matplotlib.axes.Axes, optional
     fmax : float, optional
         Upper limit of the frequency axis [Hz] (default: the largest frequency shown).
@@ -359,7 +312,7 @@ def plot_frequencies(
     top = 0.0
     for k, (_, md) in enumerate(items):
         f = np.asarray(md.frequencies, dtype=float)
-        lab = np.array(mode_labels(md))
+        lab = np.array(md.labels)
         plat = lab == "platform"
         ax.hlines(f[plat], k - 0.35, k + 0.35, color=PLATFORM_COLOR, lw=1.6)
         ax.hlines(f[~plat], k - 0.2, k + 0.2, color=CABLE_COLOR, lw=0.9)
@@ -435,7 +388,7 @@ def plot_frf(
 
         if isinstance(modes, Modes):
             f = np.asarray(modes.frequencies, dtype=float)
-            lab = np.array(mode_labels(modes))
+            lab = np.array(modes.labels)
             colors = np.where(lab == "platform", PLATFORM_COLOR, CABLE_COLOR)
         else:
             f = np.asarray(modes, dtype=float).reshape(-1)

@@ -3,7 +3,9 @@
 :func:`write_report` (also ``cdpr-fast report ROBOT.toml --out DIR``) runs every analysis of the
 package at one pose and writes ``index.html`` with its figures as PNG files beside it and the
 numbers as ``report.json``. The page is self-contained: inline CSS, no scripts, no external links;
-it references only the files written next to it. No physics is computed here.
+it references only the files written next to it. No physics is computed here: the numbers come
+from :mod:`cdpr_fast.analysis` (one :class:`~cdpr_fast.analysis.PoseAnalysis`, so each inverse
+statics is solved once), this module renders them.
 """
 
 from __future__ import annotations
@@ -20,15 +22,35 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._progress import ProgressBar
-from .errors import STATUS_MESSAGES, CdprError, InvalidInputError
+from . import __version__
+from .analysis import (
+    MODE_METHODS,
+    STIFFNESS_MODELS,
+    PoseAnalysis,
+    ProgressCallback,
+    WorkspaceMaps,
+    as_pose,
+    jsonable,
+    pose_error_masses,
+    status_counts,
+    workspace_maps,
+)
+from .dynamics import Modes
+from .errors import CdprError, InvalidInputError
+from .plotting import (
+    plot_frequencies,
+    plot_frf,
+    plot_pose_error,
+    plot_robot,
+    plot_workspace_slice,
+)
 from .pose import Pose
 from .robot import Robot
+from .statics import PoseErrorResult
+from .workspace import SweepResult
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
-
-    from .dynamics import Modes
 
 __all__ = ["write_report"]
 
@@ -124,32 +146,10 @@ def _new_figure(width: float, height: float) -> Figure:
     return Figure(figsize=(width, height), layout="constrained")
 
 
-def _loads(robot: Robot, loads: ArrayLike | None) -> FloatArray:
-    if loads is None:
-        return np.linspace(0.0, 0.5 * robot.platform.mass, 6)
-    arr = np.asarray(loads, dtype=float).reshape(-1)
-    if arr.size < 1 or not np.all(np.isfinite(arr)) or np.any(arr < 0):
-        raise _invalid("loads", f"expected added masses >= 0 kg, got {np.asarray(loads).tolist()}")
-    return np.unique(np.concatenate([[0.0], arr]))
-
-
-def _sag(robot: Robot, statics: Any) -> FloatArray:
-    """Largest distance of each catenary profile from its chord [m]."""
-    from .plotting import _cable_profiles
-
-    prof = _cable_profiles(robot, statics, 101)
-    a = prof[:, :1, :]
-    e = prof[:, -1:, :] - a
-    e = e / np.linalg.norm(e, axis=-1, keepdims=True)
-    return np.asarray(np.linalg.norm(np.cross(prof - a, e), axis=-1).max(axis=1))
-
-
 def _modes_rows(modes: dict[str, Modes], n: int) -> tuple[list[list[Any]], list[str]]:
-    from .plotting import mode_labels
-
     methods = list(modes)
     dsm = modes["dsm"]
-    labels = mode_labels(dsm)
+    labels = dsm.labels
     rows, classes = [], []
     size = max(min(n, dsm.frequencies.size), *(modes[m].frequencies.size for m in methods[:-1]))
     for i in range(size):
@@ -169,6 +169,58 @@ def _modes_rows(modes: dict[str, Modes], n: int) -> tuple[list[list[Any]], list[
     return rows, classes
 
 
+REPORT_STEPS = 6
+"""Steps of :func:`write_report` besides the workspace sweeps: statics, stiffness, pose error,
+natural frequencies, FRF and the page."""
+
+
+class _Steps:
+    """The report's progress as ``progress(done, total)`` calls.
+
+    Each step counts 1; the workspace maps count the chunks of their two sweeps (2 until the
+    sweeps tell their total).
+    """
+
+    def __init__(self, callback: ProgressCallback | None, workspace: bool) -> None:
+        self.callback = callback
+        self.done = 0
+        self.sweep_units = 2 if workspace else 0
+
+    def emit(self, done: int) -> None:
+        if self.callback is not None:
+            self.callback(done, REPORT_STEPS + self.sweep_units)
+
+    def step(self) -> None:
+        self.done += 1
+        self.emit(self.done)
+
+    def sweeps(self) -> ProgressCallback | None:
+        """The callback of the workspace sweeps (None when silent)."""
+        if self.callback is None:
+            return None
+        base = self.done
+
+        def update(done: int, total: int) -> None:
+            self.sweep_units = total
+            self.emit(base + done)
+
+        return update
+
+    def sweeps_done(self) -> None:
+        self.done += self.sweep_units
+        self.emit(self.done)
+
+
+def _callback(progress: ProgressCallback | None) -> ProgressCallback | None:
+    if progress is None or progress is False:
+        return None
+    if not callable(progress):
+        raise _invalid(
+            "progress", f"expected a callable progress(done, total) or None, got {progress!r}"
+        )
+    return progress
+
+
 def write_report(
     robot: Robot,
     out_dir: str | Path,
@@ -177,7 +229,7 @@ def write_report(
     loads: ArrayLike | None = None,
     n_modes: int = 12,
     workspace_shape: tuple[int, int] | None = (9, 9),
-    progress: bool = False,
+    progress: ProgressCallback | None = None,
 ) -> Path:
     """Run the analyses of ``robot`` at ``pose`` and write an HTML report into ``out_dir``.
 
@@ -186,9 +238,8 @@ def write_report(
     the eigenvalues of the Cartesian stiffness of the three models; the pose error against the
     added load (catenary and spring forward models, each with the lengths commanded by
     either model); the natural frequencies by the spring, spring-geometric, sag-static and DSM
-    methods with their cable/platform labels; the FRF ``|H_zz|`` of the DSM model; and, when
-    :mod:`cdpr_fast.workspace` is available, maps of the first natural frequency and of the
-    pose error on a z-slice at the pose's height.
+    methods with their cable/platform labels; the FRF ``|H_zz|`` of the DSM model; and maps of
+    the first natural frequency and of the pose error on a z-slice at the pose's height.
 
     Parameters
     ----------
@@ -205,8 +256,10 @@ def write_report(
         Lowest DSM modes listed in the table.
     workspace_shape : (int, int) or None, optional
         Points of the workspace maps along x and y; None skips them.
-    progress : bool, optional
-        Draw a progress bar on stderr.
+    progress : callable (done, total), optional
+        Called with the steps done and their total after each step of the report (and each
+        chunk of the workspace sweeps); None (or False) is silent. Nothing is drawn here:
+        ``cdpr-fast report`` passes a progress bar.
 
     Returns
     -------
@@ -216,30 +269,10 @@ def write_report(
     Raises
     ------
     InvalidInputError
-        Bad pose, loads, ``n_modes`` or ``workspace_shape``.
+        Bad pose, loads, ``n_modes``, ``workspace_shape`` or ``progress``.
     InfeasiblePoseError, ConvergenceError
-        The statics at ``pose`` cannot be solved.
+        The statics at ``pose`` cannot be solved (nothing is written then).
     """
-    from . import __version__
-    from .cli import (
-        MODE_METHODS,
-        _jsonable,
-        default_frf_band,
-        default_workspace_box,
-        statics_data,
-        stiffness_data,
-    )
-    from .dynamics import dsm_core, frequency_response, natural_frequencies
-    from .plotting import (
-        mode_labels,
-        plot_frequencies,
-        plot_frf,
-        plot_pose_error,
-        plot_robot,
-        plot_workspace_slice,
-    )
-    from .statics import _pose_array, inverse_statics, pose_error
-
     t0 = time.perf_counter()
     if not isinstance(robot, Robot):
         raise _invalid("robot", f"expected a Robot, got {type(robot).__name__}")
@@ -247,59 +280,47 @@ def write_report(
         if robot.home_pose is None:
             raise _invalid("pose", "required: the robot has no home_pose")
         pose = robot.home_pose
-    p6 = _pose_array(robot, pose)
-    pose = Pose(position=p6[:3], rotation=p6[3:])
-    masses = _loads(robot, loads)
+    pose = as_pose(pose)
+    masses = pose_error_masses(robot, loads)
     if not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
         raise _invalid("n_modes", f"expected a positive integer, got {n_modes!r}")
+    ws_shape: tuple[int, int] | None = None
     if workspace_shape is not None:
-        ws_shape = tuple(workspace_shape)
-        if len(ws_shape) != 2 or not all(
-            isinstance(v, (int, np.integer)) and v >= 1 for v in ws_shape
-        ):
-            raise _invalid("workspace_shape", f"expected two positive integers, got {ws_shape!r}")
+        shape = tuple(workspace_shape)
+        if len(shape) != 2 or not all(isinstance(v, (int, np.integer)) and v >= 1 for v in shape):
+            raise _invalid("workspace_shape", f"expected two positive integers, got {shape!r}")
+        ws_shape = (int(shape[0]), int(shape[1]))
+    steps = _Steps(_callback(progress), workspace=ws_shape is not None)
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    page = _Page(out)
     data: dict[str, Any] = {"robot": robot.name, "pose": pose.as_array(), "version": __version__}
-    bar = ProgressBar(8, f"report {robot.name}", enabled=progress)
     notes: list[str] = []
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
+        steps.emit(0)
 
         # -- statics and the robot figure -----------------------------------------------------
-        bar.update(0, "statics")
-        cat = inverse_statics(robot, pose, model="catenary")
-        sd = statics_data(robot, pose)
+        an = PoseAnalysis.solve(robot, pose)  # before anything is written
+        out.mkdir(parents=True, exist_ok=True)
+        page = _Page(out)
+        sd = an.statics_table()
         data["statics"] = sd
-        sag = _sag(robot, cat)
-        params = dsm_core(robot, cat).cable_parameters()
         fig = _new_figure(7.5, 6.0)
-        plot_robot(robot, cat, fig.add_subplot(projection="3d"))
+        plot_robot(robot, an.catenary, fig.add_subplot(projection="3d"))
         fig_robot = page.figure(
             fig, "robot.png", "Cables as elastic catenaries (solid) and straight chords (dashed)."
         )
-        bar.update(1, "stiffness")
+        steps.step()
 
         # -- stiffness ------------------------------------------------------------------------
-        kd = stiffness_data(robot, pose)
+        kd = an.stiffness_table()
         data["stiffness"] = kd
-        k_models = ("catenary", "spring", "spring-geometric")
-        trans = {
-            m: np.linalg.eigvalsh(0.5 * (kd[m]["matrix"] + kd[m]["matrix"].T)[:3, :3])
-            for m in k_models
-        }
+        trans = an.translational_eigenvalues
         data["stiffness_translational_eigenvalues"] = trans
-        bar.update(1, "pose error")
+        steps.step()
 
         # -- pose error -----------------------------------------------------------------------
-        results = {}
-        for model in ("catenary", "spring"):
-            for commanded in ("catenary", "spring"):
-                results[f"{model} model, L0 of {commanded}"] = pose_error(
-                    robot, pose, list(masses), model=model, commanded=commanded
-                )
+        results = an.pose_errors(masses)
         data["pose_error"] = {
             k: {
                 "added_mass": r.added_mass,
@@ -318,20 +339,17 @@ def write_report(
             "Pose error against the added mass, unstrained lengths held: vertical component "
             "(left) and norm (right). Solid: catenary forward model; dashed: spring.",
         )
-        bar.update(1, "natural frequencies")
+        steps.step()
 
         # -- natural frequencies --------------------------------------------------------------
-        modes: dict[str, Modes] = {}
-        for method in MODE_METHODS[:-1]:
-            modes[method] = natural_frequencies(robot, cat, method=method)
-        modes["dsm"] = natural_frequencies(robot, cat, method="dsm", n_modes=int(n_modes))
-        f_lo, f_hi = default_frf_band(robot, cat)
-        band = natural_frequencies(robot, cat, method="dsm", fmax=f_hi)
-        band_labels = mode_labels(band)
+        modes: dict[str, Modes] = {m: an.modes(m) for m in MODE_METHODS[:-1]}
+        modes["dsm"] = an.modes("dsm", n_modes=int(n_modes))
+        f_lo, f_hi = an.frf_band
+        band = an.modes("dsm", fmax=f_hi)
         data["modes"] = {
             m: {
                 "frequencies": md.frequencies,
-                "labels": mode_labels(md),
+                "labels": list(md.labels),
                 "cable_energy_share": md.cable_energy_share,
             }
             for m, md in modes.items()
@@ -339,7 +357,7 @@ def write_report(
         data["dsm_band"] = {
             "fmax": f_hi,
             "frequencies": band.frequencies,
-            "labels": band_labels,
+            "labels": list(band.labels),
         }
         fig = _new_figure(7.0, 5.0)
         shown: dict[str, Modes] = {m: modes[m] for m in MODE_METHODS[:-1]}
@@ -350,11 +368,10 @@ def write_report(
             "frequencies.png",
             f"Natural frequencies by method; the DSM column holds every mode below {f_hi:.3g} Hz.",
         )
-        bar.update(1, "FRF")
+        steps.step()
 
         # -- FRF ------------------------------------------------------------------------------
-        freqs = np.linspace(f_lo, f_hi, 3000)
-        frf = frequency_response(robot, cat, freqs)
+        frf = an.frf(np.linspace(f_lo, f_hi, 3000))
         dof_z = 2
         fig = _new_figure(9.0, 4.2)
         plot_frf(frf, fig.add_subplot(), dof=dof_z, modes=band)
@@ -364,29 +381,22 @@ def write_report(
             f"Receptance |H_zz| of the DSM model (cable loss factor {frf.damping:g}); dotted "
             "lines: DSM natural frequencies (blue platform, red cable).",
         )
-        bar.update(1, "workspace")
+        steps.step()
 
         # -- workspace maps -------------------------------------------------------------------
-        ws_html = ""
-        if workspace_shape is None:
+        if ws_shape is None:
             ws_html = '<p class="note">Workspace maps skipped (no grid requested).</p>'
         else:
-            from . import workspace
-
-            bar.close()
-            ws_html = _workspace_section(
-                robot,
-                pose,
-                workspace,
-                ws_shape,
-                float(masses.max()),
-                page,
-                data,
-                default_workspace_box,
-                plot_workspace_slice,
-                progress,
-            )
-        bar.update(1, "writing")
+            try:
+                maps = workspace_maps(
+                    robot, pose, ws_shape, float(masses.max()), progress=steps.sweeps()
+                )
+            except CdprError as exc:
+                ws_html = f'<p class="note">Workspace sweep failed: {_e(exc)}</p>'
+            else:
+                data["workspace"] = maps.as_dict()
+                ws_html = _workspace_section(maps, page)
+            steps.sweeps_done()
 
     for w in caught:
         text = str(w.message).strip().splitlines()[0] if str(w.message).strip() else ""
@@ -396,6 +406,7 @@ def write_report(
     data["seconds"] = time.perf_counter() - t0
 
     # -- the page -----------------------------------------------------------------------------
+    params, sag = an.cable_parameters, an.sag
     page.add(_header(robot, pose, __version__))
     page.add(
         "<h2>Robot and cable profiles</h2>"
@@ -420,11 +431,11 @@ def write_report(
     page.add(_statics_section(robot, sd))
     page.add(_stiffness_section(robot, kd, trans))
     page.add(_pose_error_section(results, masses, fig_pe))
-    page.add(_modes_section(modes, band, band_labels, f_hi, int(n_modes), fig_freq, fig_frf))
+    page.add(_modes_section(modes, band, f_hi, int(n_modes), fig_freq, fig_frf))
     page.add(f"<h2>Workspace maps</h2>{ws_html}")
     if notes:
         page.add("<h2>Warnings</h2>" + "".join(f'<p class="note">{_e(n)}</p>' for n in notes))
-    (out / "report.json").write_text(json.dumps(_jsonable(data), indent=1), encoding="utf-8")
+    (out / "report.json").write_text(json.dumps(jsonable(data), indent=1), encoding="utf-8")
     page.files.append("report.json")
     page.add(
         f'<footer>Numbers: <a href="report.json">report.json</a>. Written by cdpr_fast '
@@ -440,8 +451,7 @@ def write_report(
         f"<body>{''.join(page.parts)}</body></html>\n",
         encoding="utf-8",
     )
-    bar.update(1, "done")
-    bar.close()
+    steps.step()
     return index
 
 
@@ -515,7 +525,7 @@ def _statics_section(robot: Robot, sd: dict[str, Any]) -> str:
 
 
 def _stiffness_section(robot: Robot, kd: dict[str, Any], trans: dict[str, FloatArray]) -> str:
-    models = ("catenary", "spring", "spring-geometric")
+    models = STIFFNESS_MODELS
     rows = [
         [f"λ{i + 1}", *(float(kd[m]["eigenvalues"][i]) for m in models)] for i in range(robot.dof)
     ]
@@ -532,7 +542,9 @@ def _stiffness_section(robot: Robot, kd: dict[str, Any], trans: dict[str, FloatA
     )
 
 
-def _pose_error_section(results: dict[str, Any], masses: FloatArray, fig_html: str) -> str:
+def _pose_error_section(
+    results: dict[str, PoseErrorResult], masses: FloatArray, fig_html: str
+) -> str:
     rows = []
     for k, m in enumerate(masses):
         rows.append([f"{m:.4g}", *(float(1e3 * r.position_error[k, 2]) for r in results.values())])
@@ -549,14 +561,13 @@ def _pose_error_section(results: dict[str, Any], masses: FloatArray, fig_html: s
 def _modes_section(
     modes: dict[str, Modes],
     band: Modes,
-    band_labels: list[str],
     f_hi: float,
     n_modes: int,
     fig_freq: str,
     fig_frf: str,
 ) -> str:
     rows, classes = _modes_rows(modes, n_modes)
-    plat = [i for i, lab in enumerate(band_labels) if lab == "platform"]
+    plat = [i for i, lab in enumerate(band.labels) if lab == "platform"]
     if plat:
         first = (
             f"The first platform-dominated DSM mode is #{plat[0] + 1} at "
@@ -584,55 +595,12 @@ def _modes_section(
     )
 
 
-def _workspace_section(
-    robot: Robot,
-    pose: Pose,
-    workspace: Any,
-    shape: tuple[int, ...],
-    load: float,
-    page: _Page,
-    data: dict[str, Any],
-    default_box: Any,
-    plot_slice: Any,
-    progress: bool,
-) -> str:
-    bx, by = default_box(robot)
-    z = float(pose.position[2])
-    poses = workspace.grid(
-        robot,
-        x=(bx[0], bx[1], int(shape[0])),
-        y=(by[0], by[1], int(shape[1])),
-        z=z,
-        rotation=tuple(float(v) for v in pose.rotation),
-    )
-    try:
-        res_f = workspace.sweep(
-            robot, poses, quantities=("statics", "stiffness", "frequency"), progress=progress
-        )
-        res_e = workspace.sweep(
-            robot, poses, quantities=("statics", "pose_error"), load=load, progress=progress
-        )
-    except CdprError as exc:
-        return f'<p class="note">Workspace sweep failed: {_e(exc)}</p>'
+def _status_text(res: SweepResult) -> str:
+    return ", ".join(f"{k} {msg}" for msg, k in status_counts(res.status).items())
 
-    def status_text(res: Any) -> str:
-        codes, counts = np.unique(np.asarray(res.status), return_counts=True)
-        return ", ".join(
-            f"{int(k)} {STATUS_MESSAGES.get(int(c), f'status {int(c)}')}"
-            for c, k in zip(codes, counts, strict=True)
-        )
 
-    data["workspace"] = {
-        "grid_shape": getattr(res_f, "grid_shape", None),
-        "poses": np.asarray(res_f.poses),
-        "load_added_mass": load,
-        "status_frequency": np.asarray(res_f.status),
-        "status_pose_error": np.asarray(res_e.status),
-        "data": {
-            **{k: np.asarray(v) for k, v in res_f.data.items()},
-            **{k: np.asarray(v) for k, v in res_e.data.items() if k.startswith("pose_error")},
-        },
-    }
+def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
+    res_f, res_e, z = maps.frequency, maps.pose_error, maps.z
     figs = []
     pairs = [
         (
@@ -645,7 +613,7 @@ def _workspace_section(
             res_e,
             "workspace_pose_error.png",
             ("pose_error_catenary", "pose_error_spring"),
-            f"Norm of the position error [m] under {load:g} kg added at the centre of mass, "
+            f"Norm of the position error [m] under {maps.load:g} kg added at the centre of mass, "
             "lengths of each model held: catenary (left) and spring (right) models.",
         ),
     ]
@@ -659,13 +627,14 @@ def _workspace_section(
         fig = _new_figure(5.2 * len(have), 4.2)
         for k, q in enumerate(have):
             ax = fig.add_subplot(1, len(have), k + 1)
-            plot_slice(res, q, ax, axis="z", index=0, vmin=lims[0], vmax=lims[1])
+            plot_workspace_slice(res, q, ax, axis="z", index=0, vmin=lims[0], vmax=lims[1])
             ax.set_title(f"{q}, z = {z:.3g} m", fontsize=9)
         figs.append(page.figure(fig, name, caption))
+    nx, ny = maps.shape
     return (
-        f"<p>{int(shape[0])} × {int(shape[1])} poses at z = {z:.4g} m with the pose's "
-        f"orientation. Frequency maps: {_e(status_text(res_f))}; pose-error maps: "
-        f"{_e(status_text(res_e))}. Grey cells: poses that failed (infeasible, or the "
+        f"<p>{nx} × {ny} poses at z = {z:.4g} m with the pose's "
+        f"orientation. Frequency maps: {_e(_status_text(res_f))}; pose-error maps: "
+        f"{_e(_status_text(res_e))}. Grey cells: poses that failed (infeasible, or the "
         "forward problem under the load did not converge).</p>"
         + f'<div class="figs">{"".join(figs)}</div>'
     )

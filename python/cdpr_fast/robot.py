@@ -1,4 +1,4 @@
-"""Robot descriptions: cables, platform and the TOML robot file (physics.md §1, §7).
+"""Robot descriptions: cables, platform and the TOML robot file (docs/conventions.md).
 
 A robot is described once, validated on construction and then frozen:
 
@@ -43,6 +43,7 @@ import math
 import os
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -70,18 +71,34 @@ SYMMETRY_RTOL = 1e-9
 
 
 # ---------------------------------------------------------------------------------------------
-# Field validation. Validators raise _FieldProblem(field, detail); the dataclasses turn it into
-# "Cable 'c1': exit_point: ..." and the file loader into "r8.toml: cables[0].exit_point: ...".
+# Field validation, done by the dataclasses only. Validators raise _FieldProblem(field, detail);
+# the dataclasses turn it into "Cable 'c1': exit_point: ...", or, while the file loader builds
+# them, let it through for the loader to name the file, table and field:
+# "r8.toml: cables[0].exit_point: ...".
 # ---------------------------------------------------------------------------------------------
 
 
 class _FieldProblem(Exception):
-    """A field value is invalid (internal; never escapes this module)."""
+    """A field value is invalid (internal; never escapes this module).
 
-    def __init__(self, field: str, detail: str) -> None:
+    ``cable`` is the index of the cable in a robot whose field ``field`` is at fault (None for a
+    field of the object being validated); ``also`` names other fields of the same object whose
+    values the problem involves (e.g. ``tension_min`` for ``tension_max <= tension_min``).
+    """
+
+    def __init__(
+        self, field: str, detail: str, *, cable: int | None = None, also: tuple[str, ...] = ()
+    ) -> None:
         super().__init__(f"{field}: {detail}")
         self.field = field
         self.detail = detail
+        self.cable = cable
+        self.also = also
+
+    @property
+    def path(self) -> str:
+        """The field as named in messages, e.g. ``cables[3].name``."""
+        return self.field if self.cable is None else f"cables[{self.cable}].{self.field}"
 
 
 def _show(value: object) -> str:
@@ -181,13 +198,23 @@ def _text(name: str, value: object) -> str:
     return value
 
 
+_LOADING: ContextVar[bool] = ContextVar("_LOADING", default=False)
+"""True while the file loader builds the dataclasses (it names the location of a problem)."""
+
+
 @contextmanager
 def _config_errors(owner: str) -> Iterator[None]:
-    """Turn a _FieldProblem raised by a dataclass validator into an InvalidConfigError."""
+    """Turn a _FieldProblem raised by a dataclass validator into an InvalidConfigError.
+
+    While the file loader builds the dataclasses, the problem goes through unchanged: the loader
+    knows which file, table and key the value came from.
+    """
     try:
         yield
     except _FieldProblem as problem:
-        raise InvalidConfigError(f"{owner}: {problem.field}: {problem.detail}") from None
+        if _LOADING.get():
+            raise
+        raise InvalidConfigError(f"{owner}: {problem.path}: {problem.detail}") from None
 
 
 def _arrays_equal(a: object, b: object) -> bool:
@@ -249,7 +276,9 @@ def _zeros3() -> FloatArray:
 def _check_tension_bounds(tension_min: float, tension_max: float) -> None:
     if not tension_max > tension_min:
         raise _FieldProblem(
-            "tension_max", f"must be > tension_min = {tension_min}, got {tension_max}"
+            "tension_max",
+            f"must be > tension_min = {tension_min}, got {tension_max}",
+            also=("tension_min",),
         )
 
 
@@ -258,13 +287,11 @@ _CABLE_CHECKS: dict[str, Callable[[str, object], object]] = {
     "exit_point": _vector,
     "attachment": _vector,
     "axial_stiffness": _positive,
-    "youngs_modulus": _positive,
-    "diameter": _positive,
-    "area": _positive,
     "linear_density": _nonnegative,
     "tension_min": _nonnegative,
     "tension_max": _upper_bound,
 }
+"""The check of each :class:`Cable` field."""
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -439,14 +466,16 @@ def _check_robot_cables(platform: Platform, cables: object) -> tuple[Cable, ...]
             raise _FieldProblem(f"cables[{i}]", f"expected a Cable, got {_show(cable)}")
         if cable.name in seen:
             raise _FieldProblem(
-                f"cables[{i}].name",
+                "name",
                 f"duplicate cable name {cable.name!r} (also cables[{seen[cable.name]}])",
+                cable=i,
             )
         seen[cable.name] = i
         if platform.kind == "point" and np.any(cable.attachment != 0.0):
             raise _FieldProblem(
-                f"cables[{i}].attachment",
-                f"must be omitted (or zero) for a point platform, got {cable.attachment}",
+                "attachment",
+                f"must be omitted (or zero) for a point platform, got {cable.attachment.tolist()}",
+                cable=i,
             )
     return result
 
@@ -808,13 +837,30 @@ def _tomllib() -> Any:
 
 
 # ---------------------------------------------------------------------------------------------
-# Loader: mapping -> Robot, with errors naming source, table and field.
+# Loader: mapping -> Robot. It maps the file's tables onto the dataclasses, which validate the
+# values; it checks only what the file format adds (tables, unknown and missing keys,
+# cable_defaults, EA from youngs_modulus and the section) and names the source, table and field
+# of every problem.
 # ---------------------------------------------------------------------------------------------
 
 _TOP_KEYS = ("name", "gravity", "home_pose", "platform", "cable_defaults", "cables")
 _PLATFORM_KEYS = ("kind", "mass", "center_of_mass", "inertia")
-_CABLE_KEYS = tuple(_CABLE_CHECKS)
 _SECTION_KEYS = ("youngs_modulus", "diameter", "area")
+_CABLE_KEYS = (
+    "name",
+    "exit_point",
+    "attachment",
+    "axial_stiffness",
+    *_SECTION_KEYS,
+    "linear_density",
+    "tension_min",
+    "tension_max",
+)
+_CABLE_TABLE_FIELDS = ("exit_point", "attachment", "linear_density", "tension_min", "tension_max")
+"""Cable fields taken as they are from a cable's table or from ``[cable_defaults]``."""
+
+_Locate = Callable[[_FieldProblem], tuple[str, str]]
+"""Where a dataclass problem is in the file: ``(table.field, detail)``."""
 
 
 class _Loader:
@@ -823,6 +869,18 @@ class _Loader:
 
     def error(self, where: str, detail: str) -> InvalidConfigError:
         return InvalidConfigError(f"{self.source}: {where}: {detail}" if where else detail)
+
+    @contextmanager
+    def located(self, locate: _Locate) -> Iterator[None]:
+        """Build dataclasses; name the file's table and field of a value they reject."""
+        token = _LOADING.set(True)
+        try:
+            yield
+        except _FieldProblem as problem:
+            where, detail = locate(problem)
+            raise self.error(where, detail) from None
+        finally:
+            _LOADING.reset(token)
 
     def table(self, value: object, where: str, allowed: Sequence[str]) -> Mapping[str, Any]:
         if not isinstance(value, Mapping):
@@ -841,13 +899,6 @@ class _Loader:
                 raise self.error(path, f"unknown key ({hint})")
         return value
 
-    def check(self, where: str, func: Callable[..., Any], *args: Any) -> Any:
-        try:
-            return func(*args)
-        except _FieldProblem as problem:
-            path = f"{where}.{problem.field}" if where else problem.field
-            raise self.error(path, problem.detail) from None
-
     def robot(self, data: object) -> Robot:
         if not isinstance(data, Mapping):
             raise InvalidConfigError(
@@ -857,61 +908,57 @@ class _Loader:
         for key in ("name", "platform", "cables"):
             if key not in top:
                 raise self.error(key, "required field missing")
-        name = self.check("", _text, "name", top["name"])
-        gravity = self.check("", _nonnegative, "gravity", top.get("gravity", DEFAULT_GRAVITY))
         platform = self.platform(top["platform"])
-        home_pose = self.check("", _check_home_pose, platform.kind, top.get("home_pose"))
         defaults = self.table(
             top.get("cable_defaults", {}),
             "cable_defaults",
             [k for k in _CABLE_KEYS if k != "name"],
         )
-        checked_defaults = {
-            key: self.check("cable_defaults", _CABLE_CHECKS[key], key, value)
-            for key, value in defaults.items()
-        }
         raw_cables = top["cables"]
         if isinstance(raw_cables, (str, bytes, Mapping)) or _as_list(raw_cables) is None:
             raise self.error(
                 "cables", f"expected an array of tables ([[cables]]), got {_show(raw_cables)}"
             )
-        entries = _as_list(raw_cables) or []
-        if not entries:
-            raise self.error("cables", "at least one cable is required")
-        cables = [
-            self.cable(i, entry, checked_defaults, platform.kind) for i, entry in enumerate(entries)
+        built = [
+            self.cable(i, entry, defaults, platform.kind)
+            for i, entry in enumerate(_as_list(raw_cables) or [])
         ]
-        self.check("", _check_robot_cables, platform, cables)  # e.g. duplicate names
-        return Robot(
-            name=name, platform=platform, cables=tuple(cables), gravity=gravity, home_pose=home_pose
-        )
+        tables = [table for _, table in built]
+
+        def locate(problem: _FieldProblem) -> tuple[str, str]:
+            if problem.cable is None:
+                return problem.field, problem.detail
+            return f"{tables[problem.cable](problem.field)}.{problem.field}", problem.detail
+
+        with self.located(locate):
+            return Robot(
+                name=top["name"],
+                platform=platform,
+                cables=tuple(cable for cable, _ in built),
+                gravity=top.get("gravity", DEFAULT_GRAVITY),
+                home_pose=top.get("home_pose"),
+            )
 
     def platform(self, value: object) -> Platform:
         table = self.table(value, "platform", _PLATFORM_KEYS)
         for key in ("kind", "mass"):
             if key not in table:
                 raise self.error(f"platform.{key}", "required field missing")
-        kind, mass, com, inertia = self.check(
-            "platform",
-            _check_platform,
-            table["kind"],
-            table["mass"],
-            table.get("center_of_mass", [0.0, 0.0, 0.0]),
-            table.get("inertia"),
-        )
-        return Platform(kind=kind, mass=mass, center_of_mass=com, inertia=inertia)
+        with self.located(lambda problem: (f"platform.{problem.field}", problem.detail)):
+            return Platform(**{key: table[key] for key in _PLATFORM_KEYS if key in table})
 
     def cable(
         self, i: int, value: object, defaults: Mapping[str, Any], kind: PlatformKind
-    ) -> Cable:
+    ) -> tuple[Cable, Callable[[str], str]]:
+        """The cable of entry ``i`` and, for each of its fields, the table it came from."""
         here = f"cables[{i}]"
-        own_raw = self.table(value, here, _CABLE_KEYS)
-        own = {key: self.check(here, _CABLE_CHECKS[key], key, v) for key, v in own_raw.items()}
+        own = self.table(value, here, _CABLE_KEYS)
+
+        def table_of(key: str) -> str:
+            return "cable_defaults" if key not in own and key in defaults else here
 
         def origin(key: str) -> str:
-            if key in own:
-                return here
-            return "cable_defaults" if key in defaults else "the built-in default"
+            return table_of(key) if key in own or key in defaults else "the built-in default"
 
         merged = {**defaults, **own}
         if "exit_point" not in merged:
@@ -920,45 +967,39 @@ class _Loader:
             raise self.error(
                 f"{here}.linear_density", "required field missing (here or in [cable_defaults])"
             )
-        if "attachment" in merged:
-            if kind == "point" and np.any(merged["attachment"] != 0.0):
-                raise self.error(
-                    f"{origin('attachment')}.attachment",
-                    "must be omitted (or zero) for a point platform, "
-                    f"got {merged['attachment'].tolist()}",
-                )
-        elif kind == "rigid":
+        if kind == "rigid" and "attachment" not in merged:
             raise self.error(
                 f"{here}.attachment",
                 "required field missing for a rigid platform (here or in [cable_defaults])",
             )
-        ea = self.axial_stiffness(here, own, defaults)
-        t_min = merged.get("tension_min", DEFAULT_TENSION_MIN)
-        t_max = merged.get("tension_max", math.inf)
-        if not t_max > t_min:
-            where = here if ("tension_min" in own or "tension_max" in own) else "cable_defaults"
-            raise self.error(
-                f"{where}.tension_max",
-                f"must be > tension_min, got tension_max = {t_max} (from {origin('tension_max')})"
-                f" and tension_min = {t_min} (from {origin('tension_min')})",
-            )
-        try:
-            return Cable(
-                name=merged.get("name", f"c{i + 1}"),
-                exit_point=merged["exit_point"],
-                attachment=merged.get("attachment", _zeros3()),
-                axial_stiffness=ea,
-                linear_density=merged["linear_density"],
-                tension_min=t_min,
-                tension_max=t_max,
-            )
-        except InvalidConfigError as exc:  # not expected: every field was checked above
-            raise self.error(here, str(exc)) from None
+        ea, ea_source = self.axial_stiffness(here, own, defaults)
+
+        def locate(problem: _FieldProblem) -> tuple[str, str]:
+            if problem.field == "axial_stiffness" and ea_source is not None:
+                return (
+                    f"{ea_source}.youngs_modulus",
+                    f"axial stiffness youngs_modulus × area = {ea} is not a positive finite number",
+                )
+            keys = (problem.field, *problem.also)
+            where = here if any(k in own for k in keys) else table_of(problem.field)
+            detail = problem.detail
+            if problem.also:  # a relation between fields: say where each value came from
+                detail += f" ({', '.join(f'{k} from {origin(k)}' for k in keys)})"
+            return f"{where}.{problem.field}", detail
+
+        fields = {key: merged[key] for key in _CABLE_TABLE_FIELDS if key in merged}
+        with self.located(locate):
+            cable = Cable(name=own.get("name", f"c{i + 1}"), axial_stiffness=ea, **fields)
+        return cable, table_of
 
     def axial_stiffness(
         self, here: str, own: Mapping[str, Any], defaults: Mapping[str, Any]
-    ) -> float:
-        """Resolve EA: a cable's own specification replaces the defaults' as a whole."""
+    ) -> tuple[Any, str | None]:
+        """Resolve EA: a cable's own specification replaces the defaults' as a whole.
+
+        Returns the value as given (``axial_stiffness``, checked by :class:`Cable`) with None,
+        or ``youngs_modulus × area`` with the table of the section specification.
+        """
         for where, level in ((here, own), ("cable_defaults", defaults)):
             if "axial_stiffness" in level and any(k in level for k in _SECTION_KEYS):
                 other = next(k for k in _SECTION_KEYS if k in level)
@@ -970,18 +1011,18 @@ class _Loader:
             if "diameter" in level and "area" in level:
                 raise self.error(f"{where}.area", "conflicts with diameter (give one of them)")
         if "axial_stiffness" in own:
-            return float(own["axial_stiffness"])
+            return own["axial_stiffness"], None
         if any(k in own for k in _SECTION_KEYS):
-            merged = {k: v for k, v in defaults.items() if k in _SECTION_KEYS}
+            section = {k: v for k, v in defaults.items() if k in _SECTION_KEYS}
             if "diameter" in own or "area" in own:
-                merged.pop("diameter", None)
-                merged.pop("area", None)
-            merged.update({k: v for k, v in own.items() if k in _SECTION_KEYS})
+                section.pop("diameter", None)
+                section.pop("area", None)
+            section.update({k: v for k, v in own.items() if k in _SECTION_KEYS})
             source = here
         elif "axial_stiffness" in defaults:
-            return float(defaults["axial_stiffness"])
+            return defaults["axial_stiffness"], None
         elif any(k in defaults for k in _SECTION_KEYS):
-            merged = {k: v for k, v in defaults.items() if k in _SECTION_KEYS}
+            section = {k: v for k, v in defaults.items() if k in _SECTION_KEYS}
             source = "cable_defaults"
         else:
             raise self.error(
@@ -989,25 +1030,27 @@ class _Loader:
                 "required field missing (give axial_stiffness [N], or youngs_modulus [Pa] with "
                 "diameter [m] or area [m²], here or in [cable_defaults])",
             )
-        if "youngs_modulus" not in merged:
+        # The section keys are the file's own (no dataclass field holds them): checked here.
+        checked: dict[str, float] = {}
+        for key, v in section.items():
+            where = here if key in own else "cable_defaults"
+            try:
+                checked[key] = _positive(key, v)
+            except _FieldProblem as problem:
+                raise self.error(f"{where}.{key}", problem.detail) from None
+        if "youngs_modulus" not in checked:
             raise self.error(
                 f"{source}.youngs_modulus", "required field missing (needed with diameter/area)"
             )
-        if "area" in merged:
-            area = float(merged["area"])
-        elif "diameter" in merged:
-            area = math.pi * float(merged["diameter"]) ** 2 / 4.0
+        if "area" in checked:
+            area = checked["area"]
+        elif "diameter" in checked:
+            area = math.pi * checked["diameter"] ** 2 / 4.0
         else:
             raise self.error(
                 f"{source}.area", "required field missing (youngs_modulus needs diameter or area)"
             )
-        ea = float(merged["youngs_modulus"]) * area
-        if not (math.isfinite(ea) and ea > 0.0):
-            raise self.error(
-                f"{source}.youngs_modulus",
-                f"axial stiffness youngs_modulus × area = {ea} is not a positive finite number",
-            )
-        return ea
+        return checked["youngs_modulus"] * area, source
 
 
 # ---------------------------------------------------------------------------------------------
