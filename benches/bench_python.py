@@ -1,50 +1,61 @@
 """Benchmarks of cdpr_fast from Python against peer implementations.
 
-Run ``python benches/bench_python.py [--n N] [--sections catenary,inverse_statics]``. Each
-section is a function registered in ``SECTIONS``; it times every method on the *same* cases,
-prints microseconds per solve, the ratio to the section's baseline (cdpr_fast batch) and the
-largest disagreement of each method with the reference solution, so that a faster method is
-never one that solves a different problem. Timings are medians over ``--repeats`` runs of
-``time.perf_counter`` after one warm-up run, with the garbage collector off.
+Run ``python benches/bench_python.py [--n N] [--sections catenary,inverse_statics]``. The peer
+implementations are the independent reference implementations of ``tests/oracles/`` (checked
+against the core by ``tests/test_oracles.py``) and MoorPy through its harness there; this script
+only draws the cases, times and prints. Each section is a function registered in
+``SECTIONS``; it times every method on the *same* cases, prints microseconds per solve, the
+ratio to the section's baseline (cdpr_fast batch) and the largest disagreement of each method
+with the reference solution, so that a faster method is never one that solves a different
+problem. Timings are medians over ``--repeats`` runs of ``time.perf_counter`` after one
+warm-up run, with the garbage collector off.
 
 Sections
 --------
 catenary
-    Inverse single-cable solves (x_B, z_B, L0 -> Fx, Fz; physics.md §2.7) by: cdpr_fast batch
-    (``cat.solve`` on arrays), cdpr_fast scalar calls in a Python loop, MoorPy's ``catenary``
-    (tight and default ``Tol``), and ``scipy.optimize.root`` (hybr, finite-difference Jacobian)
-    on the direct end-point formulas of physics.md §2.2 from the straight-cable start.
+    Inverse single-cable solves (x_B, z_B, L0 -> Fx, Fz; docs/catenary.md#inverse-problem) of
+    ``tests.oracles.catenary_scipy.random_cases`` by: cdpr_fast batch (``cat.solve`` on
+    arrays), cdpr_fast scalar calls in a Python loop, MoorPy's ``catenary`` (tight and default
+    ``Tol``; ``tests.oracles.moorpy_harness.moorpy_solve``), and ``scipy.optimize.root`` (hybr,
+    finite-difference Jacobian) on the direct end-point formulas from the straight-cable start
+    (``tests.oracles.catenary_scipy.solve_root``).
 catenary_big
     ``--big`` (default 1e6) inverse solves through one batch call.
 inverse_statics
-    Sag-aware inverse statics of R8 and CoGiRo (physics.md §3.2) over ``--n-poses`` random poses:
-    ``cdpr_fast.statics.inverse_statics_batch`` (all poses, statuses counted; the solved poses
-    again on their own; one thread; the spring model for scale) against a plain
-    ``scipy.optimize.minimize(method="SLSQP")`` formulation of the same problem (variables
-    ``Fx, Fz, L0`` per cable, objective ``sum tau_B^2``, the Irvine end-point equations and the
-    six wrench equations as equalities, ``tension_min <= tau_B``, ``tau_A <= tension_max``) on
-    the first ``--n-slsqp`` poses cdpr_fast solved.
+    Sag-aware inverse statics of R8 and CoGiRo (docs/statics.md#tension-distribution) over
+    ``--n-poses`` random poses: ``cdpr_fast.statics.inverse_statics_batch`` (all poses, statuses
+    counted; the solved poses again on their own; one thread; the spring model for scale)
+    against a plain ``scipy.optimize.minimize(method="SLSQP")`` formulation of the problem
+    (``tests.oracles.statics_slsqp.SlsqpInverse``: variables ``Fx, Fz, L0`` per cable,
+    objective ``sum tau_B^2``, the Irvine end-point equations and the six wrench equations as
+    equalities, ``tension_min <= tau_B``, ``tau_A <= tension_max``) on the first ``--n-slsqp``
+    poses cdpr_fast solved. SLSQP takes ``tension_min`` as given where the core raises it to
+    1.05 x a cable's lowest possible tension (its knee), and lets ``L0`` cross the knee: on R8
+    (``tension_min`` 1 N) the two then solve different problems and the disagreement column
+    shows it (tests/oracles/statics_slsqp.py).
 forward_statics
     Forward statics of CoGiRo over ``--n-loads`` load cases (added masses and wrenches, L0 = the
     chords at the home pose): ``cdpr_fast.statics.forward_statics_batch`` against MoorPy's
-    ``System.solveEquilibrium`` on a Body/Point/Line model of the robot (the model of
-    tests/test_statics_moorpy.py) on the first ``--n-moorpy`` cases.
+    ``System.solveEquilibrium`` on a Body/Point/Line model of the robot
+    (``tests.oracles.moorpy_harness.moorpy_equilibrium``) on the first ``--n-moorpy`` cases.
 
 dsm
-    Dynamics of CoGiRo at its home pose (physics.md §4-5): ``dynamics.natural_frequencies``
-    (first 20 modes, rtol 1e-10; warm with the DSM model cached on the statics result, cold on a
-    fresh one), the same Wittrick-Williams bisection written here driving the Rust
-    ``core.counts``, and a plain NumPy implementation of the whole search (:class:`NumpyDsm`:
+    Dynamics of CoGiRo at its home pose (docs/dynamics.md#wittrick-williams):
+    ``dynamics.natural_frequencies`` (first 20 modes, rtol 1e-10; warm with the DSM model cached
+    on the statics result, cold on a fresh one), the oracle's Wittrick-Williams bisection
+    (``tests.oracles.dsm_numpy.wittrick_williams``) driving the Rust ``core.counts``, and the
+    oracle's plain NumPy implementation of the whole search (``tests.oracles.dsm_numpy.NumpyDsm``:
     chord-frame parameters, clamped cable DSMs, robot assembly, ``eigvalsh`` Sturm count, J0
     counts); per frequency over 1e4 frequencies (0.1-20 Hz): ``core.undamped``,
     ``core.counts``, ``frequency_response`` and the NumPy DSM and counts. At least 15 timed runs
     each; the notes also give the best run, which other work on the machine skews least.
 sweep
-    ``workspace.sweep`` of R8 on a 20x20x10 grid: all quantities (parallel and
-    ``parallel=False``, with a bit-for-bit comparison of every result array), then statics
-    alone and statics with each further quantity, for the per-pose cost of each; statics on the
-    feasible and the infeasible poses apart. At most 3 timed rounds, each running every case
-    once (interleaved, so that other work on the machine skews all cases alike).
+    ``workspace.sweep`` of R8 on a 20x20x10 grid (docs/workspace.md#benchmark-grid): all
+    quantities (parallel and ``parallel=False``, with a bit-for-bit comparison of every result
+    array), then statics alone and statics with each further quantity, for the per-pose cost of
+    each; statics on the feasible and the infeasible poses apart. At most 3 timed rounds, each
+    running every case once (interleaved, so that other work on the machine skews all cases
+    alike).
 
 Every section is registered with ``@section("name")``; it returns one table or a list of
 tables.
@@ -71,18 +82,15 @@ from typing import Any, TypeVar
 import numpy as np
 import numpy.typing as npt
 
+# The reference implementations live in the test tree (tests/oracles/, where
+# tests/test_oracles.py checks them against the core); the repository root on sys.path makes
+# ``tests`` importable when this script is run from anywhere.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from tests.oracles import catenary_scipy, dsm_numpy, statics_slsqp
+
 FloatArray = npt.NDArray[np.float64]
 T = TypeVar("T")
-
-G = 9.81
-"""Gravity [m/s^2], as in physics.md §1."""
-
-MOORPY_TOL_PER_M = 1e-13
-"""MoorPy ``Tol`` (absolute end-point residual [m]) per metre of L0; see
-tests/test_catenary_moorpy.py for why this keeps MoorPy's force error below ~4e-10."""
-
-SCIPY_XTOL = 1e-12
-"""``xtol`` of ``scipy.optimize.root(method="hybr")`` (relative step); its default is 1.5e-8."""
 
 
 # --------------------------------------------------------------------------------------------
@@ -241,146 +249,9 @@ def print_section(result: SectionResult) -> None:
 # --------------------------------------------------------------------------------------------
 
 
-def random_cases(n: int, seed: int, ea_over_wl_max: float) -> dict[str, FloatArray]:
-    """Random fully suspended single-cable cases over CDPR ranges.
-
-    Same distribution as tests/test_catenary_moorpy.py: chord 0.5-50 m, elevation of B over A
-    uniform in [-80, 80] deg, w 1e-3-50 N/m, half taut (strain 1e-6-1e-2), half sagging
-    (L0/chord - 1 in 1e-4-0.2), EA 1e3-1e8 N capped at ``ea_over_wl_max * w * L0`` (beyond
-    ~2e6 MoorPy's direct formulas lose more than 1e-9 of the force in f64). Log-uniform except
-    the angle.
-
-    Parameters
-    ----------
-    n : int
-        Number of cases.
-    seed : int
-        Seed of ``numpy.random.default_rng``.
-    ea_over_wl_max : float
-        Cap on EA / (w L0); ``inf`` draws EA over its whole range.
-
-    Returns
-    -------
-    dict of str to numpy.ndarray
-        Arrays of shape (n,): ``x``, ``z``, ``l0`` [m], ``weight`` [N/m], ``ea`` [N].
-    """
-    rng = np.random.default_rng(seed)
-
-    def log_uniform(lo: float | FloatArray, hi: float | FloatArray) -> FloatArray:
-        return np.exp(rng.uniform(np.log(lo), np.log(hi), n))
-
-    chord = log_uniform(0.5, 50.0)
-    elevation = np.radians(rng.uniform(-80.0, 80.0, n))
-    weight = log_uniform(1e-3, 50.0)
-    taut = rng.random(n) < 0.5
-    strain = log_uniform(1e-6, 1e-2)
-    slack = log_uniform(1e-4, 0.2)
-    l0 = np.where(taut, chord / (1.0 + strain), chord * (1.0 + slack))
-    ea_hi = np.clip(ea_over_wl_max * weight * l0, 1e3 * (1.0 + 1e-12), 1e8)
-    ea = log_uniform(1e3, ea_hi)
-    return {
-        "x": chord * np.cos(elevation),
-        "z": chord * np.sin(elevation),
-        "l0": l0,
-        "weight": weight,
-        "ea": ea,
-    }
-
-
 def _subset(cases: dict[str, FloatArray], n: int) -> list[tuple[float, float, float, float, float]]:
     x, z, l0, w, ea = (cases[k] for k in ("x", "z", "l0", "weight", "ea"))
     return [(float(x[i]), float(z[i]), float(l0[i]), float(w[i]), float(ea[i])) for i in range(n)]
-
-
-def straight_cable_start(
-    x: float, z: float, l0: float, weight: float, ea: float
-) -> tuple[float, float]:
-    """Straight elastic cable start of physics.md §2.7, as ``(Fx, Fz)`` at B [N]."""
-    chord = math.hypot(x, z)
-    tau0 = max(ea * (chord / l0 - 1.0), weight * l0)
-    return tau0 * x / chord, tau0 * z / chord + 0.5 * weight * l0
-
-
-def moorpy_solve(
-    catenary: Callable[..., Any],
-    case: tuple[float, float, float, float, float],
-    tol: float | None,
-) -> tuple[float, float]:
-    """Inverse solve with MoorPy's ``catenary``, as in tests/test_catenary_moorpy.py.
-
-    No seabed (``CB`` = minus a depth out of reach); cold start, then one retry from the
-    straight-cable start; only ``ProfileType == 1`` with a converged Newton run is accepted
-    (MoorPy's -1/-2 "last resort" fallbacks are not solutions). ``(Fx, Fz) = -(fBH, fBV)``.
-
-    Parameters
-    ----------
-    catenary : callable
-        ``moorpy.Catenary.catenary``.
-    case : tuple of float
-        ``(x, z, l0, weight, ea)``.
-    tol : float or None
-        MoorPy ``Tol`` [m]; None for ``MOORPY_TOL_PER_M * max(l0, 1 m)``.
-
-    Returns
-    -------
-    tuple of float
-        ``(Fx, Fz)`` at B [N], NaN if MoorPy did not converge.
-    """
-    x, z, l0, weight, ea = case
-    if tol is None:
-        tol = MOORPY_TOL_PER_M * max(l0, 1.0)
-    depth = 1e3 * (l0 + math.hypot(x, z)) + 1e3
-    fx0, fz0 = straight_cable_start(x, z, l0, weight, ea)
-    warm = (fx0, fz0) if z >= 0.0 else (fx0, weight * l0 - fz0)
-    for hf0, vf0 in ((0.0, 0.0), warm):
-        try:
-            _, _, fbh, fbv, info = catenary(
-                x, z, l0, ea, weight, CB=-depth, Tol=tol, MaxIter=100, HF0=hf0, VF0=vf0
-            )
-        except Exception:  # MoorPy raises CatenaryError (and others) when it gives up
-            continue
-        newton = info.get("catenary", {})
-        if (
-            info["ProfileType"] == 1
-            and newton.get("success", False)
-            and float(np.max(np.abs(newton["err"]))) < tol
-        ):
-            return -float(fbh), -float(fbv)
-    return math.nan, math.nan
-
-
-def scipy_solve(
-    root: Callable[..., Any], case: tuple[float, float, float, float, float]
-) -> tuple[float, float]:
-    """Inverse solve with ``scipy.optimize.root`` (hybr) on the direct formulas of §2.2.
-
-    Parameters
-    ----------
-    root : callable
-        ``scipy.optimize.root``.
-    case : tuple of float
-        ``(x, z, l0, weight, ea)``.
-
-    Returns
-    -------
-    tuple of float
-        ``(Fx, Fz)`` at B [N], NaN if SciPy reports failure.
-    """
-    x, z, l0, w, ea = case
-
-    def residual(f: FloatArray) -> list[float]:
-        fx, fz = float(f[0]), float(f[1])
-        fa = fz - w * l0
-        if fx <= 0.0:
-            return [math.inf, math.inf]
-        xb = fx * l0 / ea + fx / w * (math.asinh(fz / fx) - math.asinh(fa / fx))
-        zb = fz * l0 / ea - w * l0 * l0 / (2.0 * ea) + (math.hypot(fx, fz) - math.hypot(fx, fa)) / w
-        return [xb - x, zb - z]
-
-    sol = root(residual, straight_cable_start(*case), method="hybr", options={"xtol": SCIPY_XTOL})
-    if not sol.success:
-        return math.nan, math.nan
-    return float(sol.x[0]), float(sol.x[1])
 
 
 def _import_cdpr_catenary() -> tuple[Any, str]:
@@ -399,16 +270,24 @@ def _cdpr_error() -> type[Exception]:
     return error
 
 
-def _import_moorpy() -> tuple[Any, str]:
+def _import_moorpy_harness() -> tuple[Any, str]:
+    """Return ``(tests.oracles.moorpy_harness, "")``, or ``(None, why)`` without MoorPy."""
     try:
-        from moorpy.Catenary import catenary
+        from tests.oracles import moorpy_harness
     except ImportError as exc:
         return None, f"moorpy not importable ({exc})"
-    return catenary, ""
+    return moorpy_harness, ""
 
 
-def _refuse_breakpoint(*args: Any, **kwargs: Any) -> None:
-    raise RuntimeError("MoorPy reached a breakpoint()")
+def _moorpy_forces(
+    harness: Any, case: tuple[float, float, float, float, float], tol: float | None
+) -> tuple[float, float]:
+    """``(Fx, Fz)`` at B [N] of the harness's ``moorpy_solve``; NaN if MoorPy failed or raised."""
+    try:
+        sol = harness.moorpy_solve(*case, tol=tol)
+    except Exception:  # an error the harness does not expect from MoorPy: a failed solve here
+        return math.nan, math.nan
+    return sol.fx, sol.fz
 
 
 def max_rel_diff(
@@ -428,22 +307,6 @@ def max_rel_diff(
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 """The example robot files (``r8.toml``, ``cogiro.toml``)."""
-
-SLSQP_FTOL = 1e-11
-"""``ftol`` of SLSQP on the objective normalised to ~1 (``sum (tau_B / F_s)^2``). Tighter values
-(1e-12, 1e-13) are never met: SLSQP then runs to ``maxiter`` on almost every pose."""
-
-SLSQP_MAXITER = 500
-SLSQP_FEASIBLE_TOL = 1e-8
-"""A SLSQP result counts as solved only if it reports success and meets every scaled constraint
-(end-point errors as forces, wrench over the weight, tension bounds over F_s^2) to this."""
-
-MOORPY_EQ_TOL = 1e-11
-"""``tol`` of MoorPy's ``solveEquilibrium`` [m]; see tests/test_statics_moorpy.py (1e-10 stops
-~3e-11 rad short, ~1e-8 in tension; 1e-12 is 10-40x slower; 1e-13 falls back silently)."""
-
-MOORPY_DEPTH = 1e4
-"""Water depth of the MoorPy model [m]: the seabed far below every cable."""
 
 
 def _load_robot(name: str) -> tuple[Any, str]:
@@ -486,334 +349,14 @@ def random_poses(robot: Any, n: int, seed: int) -> FloatArray:
     return np.column_stack([xy, z, rot])
 
 
-def _asinh_difference(a: FloatArray, delta: FloatArray) -> FloatArray:
-    """``asinh(a) - asinh(a - delta)`` without cancellation (physics.md §2.3), ``delta > 0``."""
-    b = a - delta
-    aa, bb = np.abs(a), np.abs(b)
-    same_sign = delta * (aa + bb) / (aa * np.sqrt(1.0 + b * b) + bb * np.sqrt(1.0 + a * a))
-    return np.where(a * b > 0.0, np.arcsinh(same_sign), np.arcsinh(a) - np.arcsinh(b))
-
-
-def elastic_catenary(
-    fx: FloatArray, fz: FloatArray, l0: FloatArray, w: FloatArray, ea: FloatArray
-) -> dict[str, FloatArray]:
-    """End point of B, its flexibility and length sensitivity for the force at B (physics.md §2).
-
-    Parameters
-    ----------
-    fx, fz : numpy.ndarray
-        Force of the platform on the cable at B, horizontal (> 0) and vertical [N].
-    l0, w, ea : numpy.ndarray
-        Unstrained length [m], weight per unstrained length (> 0) [N/m], EA [N].
-
-    Returns
-    -------
-    dict of str to numpy.ndarray
-        ``x, z`` (B relative to A in the cable plane [m]), ``cxx, cxz, czz`` (flexibility
-        [m/N]), ``dx_dl0, dz_dl0`` and the tensions ``tau_b, tau_a`` [N].
-    """
-    fa = fz - w * l0
-    tau_b, tau_a = np.hypot(fx, fz), np.hypot(fx, fa)
-    p = _asinh_difference(fz / fx, w * l0 / fx) / w
-    g_same = l0 * fx**2 * (fz + fa) / (tau_a * tau_b * (fz * tau_a + fa * tau_b))
-    g_direct = (fz / tau_b - fa / tau_a) / w
-    g = np.where(fz * fa > 0.0, g_same, g_direct)
-    sens = (1.0 + tau_a / ea) / tau_a
-    return {
-        "x": fx * l0 / ea + fx * p,
-        "z": fz * l0 / ea - w * l0**2 / (2.0 * ea) + l0 * (fz + fa) / (tau_b + tau_a),
-        "cxx": l0 / ea + p - g,
-        "cxz": -fx * l0 * (fz + fa) / (tau_a * tau_b * (tau_a + tau_b)),
-        "czz": l0 / ea + g,
-        "dx_dl0": sens * fx,
-        "dz_dl0": sens * fa,
-        "tau_b": tau_b,
-        "tau_a": tau_a,
-    }
-
-
-@dataclass(frozen=True, kw_only=True)
-class SlsqpSolution:
-    """Result of :meth:`SlsqpInverse.solve` (tensions and lengths NaN unless ``solved``)."""
-
-    tensions: FloatArray
-    tensions_exit: FloatArray
-    unstrained_lengths: FloatArray
-    success: bool
-    feasible: bool
-    nit: int
-    max_violation: float
-    max_length_ratio: float
-
-    @property
-    def solved(self) -> bool:
-        """SLSQP reported success and every constraint holds to ``SLSQP_FEASIBLE_TOL``."""
-        return self.success and self.feasible
-
-
-class SlsqpInverse:
-    """Sag-aware inverse statics of one pose with ``scipy.optimize.minimize(method="SLSQP")``.
-
-    The problem of physics.md §3.2, written directly: variables ``(Fx_i, Fz_i, L0_i)`` (scaled by
-    ``F_s`` = platform weight / m and by the chords); objective ``sum tau_B,i^2``; equalities:
-    the Irvine end-point equations of each cable in its vertical plane (§2.2, stable forms of
-    §2.3, residuals as forces ``EA/l * error``) and the six wrench equations (§3.1, platform
-    weight at the COM, no external load); inequalities ``tau_B >= tension_min`` and
-    ``tau_A <= tension_max``; bounds ``Fx > 0``, ``L0 > 0``. Analytic gradients of every
-    function (the flexibility and length sensitivity of §2.4), which favours SciPy: with
-    finite differences each iteration costs ``3 m + 1`` evaluations more. Start: the straight
-    massless cables' minimum-norm tension distribution, clipped to the bounds, with
-    ``L0 = l / (1 + tau / EA)`` and forces along the chords.
-
-    Parameters
-    ----------
-    robot : cdpr_fast.robot.Robot
-        A rigid-platform robot (only its data is read).
-    pose : array_like, shape (6,)
-        ``[x, y, z, rx, ry, rz]`` [m, rad].
-    """
-
-    def __init__(self, robot: Any, pose: FloatArray) -> None:
-        from scipy.spatial.transform import Rotation
-
-        pose = np.asarray(pose, dtype=float)
-        rot = Rotation.from_rotvec(np.array(pose[3:])).as_matrix()
-        self.m = m = int(robot.m)
-        self.lever = np.asarray(robot.attachments) @ rot.T
-        d = pose[:3] + self.lever - np.asarray(robot.exit_points)
-        self.x_target = np.hypot(d[:, 0], d[:, 1])
-        self.z_target = d[:, 2]
-        self.chord = np.linalg.norm(d, axis=1)
-        self.u = np.column_stack([d[:, :2] / self.x_target[:, None], np.zeros(m)])
-        self.w = np.asarray(robot.weight_per_length, dtype=float)
-        self.ea = np.asarray(robot.axial_stiffness, dtype=float)
-        self.tau_min = np.asarray(robot.tension_min, dtype=float)
-        self.tau_max = np.asarray(robot.tension_max, dtype=float)
-        self.has_max = np.isfinite(self.tau_max)
-        weight = float(robot.platform.mass * robot.gravity)
-        com = rot @ np.asarray(robot.platform.center_of_mass, dtype=float)
-        gravity = np.array([0.0, 0.0, -weight])
-        self.w_ext = np.concatenate([gravity, np.cross(com, gravity)])
-        radius = float(np.max(np.linalg.norm(robot.attachments, axis=1)))
-        self.wrench_scale = np.array([weight] * 3 + [weight * radius] * 3)
-        self.f_s = weight / m
-        self.k_s = self.ea / self.chord
-        e_z = np.array([0.0, 0.0, 1.0])
-        # Wrench of the cable forces on the platform, f_i = -(Fx_i u_i + Fz_i e_z): W_x Fx + W_z Fz.
-        self.w_x = -np.vstack([self.u.T, np.cross(self.lever, self.u).T])
-        self.w_z = -np.vstack([np.tile(e_z, (m, 1)).T, np.cross(self.lever, e_z).T])
-
-    def _unpack(self, v: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        m = self.m
-        return v[:m] * self.f_s, v[m : 2 * m] * self.f_s, v[2 * m :] * self.chord
-
-    def start(self) -> FloatArray:
-        """Scaled start vector from the straight-cable solution."""
-        e = np.column_stack([self.u[:, :2] * self.x_target[:, None], self.z_target])
-        e /= self.chord[:, None]
-        structure = -np.vstack([e.T, np.cross(self.lever, e).T])
-        tau = np.linalg.lstsq(structure, -self.w_ext, rcond=None)[0]
-        tau = np.clip(tau, self.tau_min, self.tau_max)
-        l0 = self.chord / (1.0 + tau / self.ea)
-        fx, fz = tau * self.x_target / self.chord, tau * self.z_target / self.chord
-        return np.concatenate([fx / self.f_s, fz / self.f_s, l0 / self.chord])
-
-    def objective(self, v: FloatArray) -> float:
-        """``sum (tau_B / F_s)^2``."""
-        f = v[: 2 * self.m]
-        return float(f @ f)
-
-    def objective_grad(self, v: FloatArray) -> FloatArray:
-        """Gradient of :meth:`objective`."""
-        g = 2.0 * v
-        g[2 * self.m :] = 0.0
-        return g
-
-    def equalities(self, v: FloatArray) -> FloatArray:
-        """End-point errors (as forces, over F_s) and the wrench (over the weight scales)."""
-        fx, fz, l0 = self._unpack(v)
-        c = elastic_catenary(fx, fz, l0, self.w, self.ea)
-        scale = self.k_s / self.f_s
-        wrench = (self.w_x @ fx + self.w_z @ fz + self.w_ext) / self.wrench_scale
-        return np.concatenate(
-            [(c["x"] - self.x_target) * scale, (c["z"] - self.z_target) * scale, wrench]
-        )
-
-    def equalities_jac(self, v: FloatArray) -> FloatArray:
-        """Jacobian of :meth:`equalities` (analytic, physics.md §2.4)."""
-        m = self.m
-        fx, fz, l0 = self._unpack(v)
-        c = elastic_catenary(fx, fz, l0, self.w, self.ea)
-        i = np.arange(m)
-        k = self.k_s
-        jac = np.zeros((2 * m + 6, 3 * m))
-        jac[i, i], jac[i, m + i] = c["cxx"] * k, c["cxz"] * k
-        jac[m + i, i], jac[m + i, m + i] = c["cxz"] * k, c["czz"] * k
-        jac[i, 2 * m + i] = c["dx_dl0"] * self.chord * k / self.f_s
-        jac[m + i, 2 * m + i] = c["dz_dl0"] * self.chord * k / self.f_s
-        jac[2 * m :, :m] = self.w_x * self.f_s / self.wrench_scale[:, None]
-        jac[2 * m :, m : 2 * m] = self.w_z * self.f_s / self.wrench_scale[:, None]
-        return jac
-
-    def inequalities(self, v: FloatArray) -> FloatArray:
-        """``(tau_B^2 - tau_min^2) / F_s^2 >= 0`` and ``(tau_max^2 - tau_A^2) / F_s^2 >= 0``."""
-        fx, fz, l0 = self._unpack(v)
-        fa = fz - self.w * l0
-        lower = (fx**2 + fz**2 - self.tau_min**2) / self.f_s**2
-        upper = (self.tau_max**2 - fx**2 - fa**2) / self.f_s**2
-        return np.concatenate([lower, upper[self.has_max]])
-
-    def inequalities_jac(self, v: FloatArray) -> FloatArray:
-        """Jacobian of :meth:`inequalities`."""
-        m = self.m
-        fx, fz, l0 = self._unpack(v)
-        fa = fz - self.w * l0
-        i = np.arange(m)
-        lower = np.zeros((m, 3 * m))
-        lower[i, i], lower[i, m + i] = 2.0 * fx / self.f_s, 2.0 * fz / self.f_s
-        upper = np.zeros((m, 3 * m))
-        upper[i, i], upper[i, m + i] = -2.0 * fx / self.f_s, -2.0 * fa / self.f_s
-        upper[i, 2 * m + i] = 2.0 * fa * self.w * self.chord / self.f_s**2
-        return np.vstack([lower, upper[self.has_max]])
-
-    def solve(self, minimize: Callable[..., Any], maxiter: int = SLSQP_MAXITER) -> SlsqpSolution:
-        """Run SLSQP from :meth:`start`.
-
-        Parameters
-        ----------
-        minimize : callable
-            ``scipy.optimize.minimize``.
-        maxiter : int, optional
-            SLSQP iteration limit.
-
-        Returns
-        -------
-        SlsqpSolution
-        """
-        m = self.m
-        lower = np.concatenate([np.full(m, 1e-9), np.full(m, -np.inf), np.full(m, 1e-6)])
-        bounds = [(lo if np.isfinite(lo) else None, None) for lo in lower]
-        constraints = [
-            {"type": "eq", "fun": self.equalities, "jac": self.equalities_jac},
-            {"type": "ineq", "fun": self.inequalities, "jac": self.inequalities_jac},
-        ]
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
-            warnings.simplefilter("ignore", RuntimeWarning)
-            sol = minimize(
-                self.objective,
-                self.start(),
-                jac=self.objective_grad,
-                method="SLSQP",
-                bounds=bounds,
-                constraints=constraints,
-                options={"ftol": SLSQP_FTOL, "maxiter": maxiter},
-            )
-            violation = max(
-                float(np.max(np.abs(self.equalities(sol.x)))),
-                float(-np.min(self.inequalities(sol.x))),
-            )
-            fx, fz, l0 = self._unpack(sol.x)
-            c = elastic_catenary(fx, fz, l0, self.w, self.ea)
-        feasible = bool(np.isfinite(violation) and violation <= SLSQP_FEASIBLE_TOL)
-        return SlsqpSolution(
-            tensions=c["tau_b"],
-            tensions_exit=c["tau_a"],
-            unstrained_lengths=l0,
-            success=bool(sol.success),
-            feasible=feasible,
-            nit=int(sol.nit),
-            max_violation=violation,
-            max_length_ratio=float(np.max(l0 / self.chord)),
-        )
-
-
-@dataclass(frozen=True, kw_only=True)
-class MoorPyForward:
-    """MoorPy's equilibrium of one load case in cdpr_fast's conventions (NaN if it failed)."""
-
-    position: FloatArray
-    rotation: FloatArray
-    tensions: FloatArray
-    ok: bool
-    note: str = ""
-
-
-def moorpy_forward(
-    moorpy: Any, robot: Any, l0: FloatArray, added_mass: float, wrench: FloatArray
-) -> MoorPyForward:
-    """Build the robot as a MoorPy system and solve its equilibrium (forward statics).
-
-    The model of tests/test_statics_moorpy.py (see its docstring): ``System(depth=1e4, rho=0,
-    g)``, one free Body at the home pose with the platform mass (plus ``added_mass``) at its COM,
-    no volume and ``f6Ext = wrench``; fixed Points at the exit points, body Points at the
-    attachments, one Line per cable with line type ``{m: rho, d_vol: 0, EA}`` and unstretched
-    length ``l0``. ``solveEquilibrium(tol=MOORPY_EQ_TOL)``; the result counts only if every
-    line ends on ProfileType 1 (no silent fallback). MoorPy's ``(roll, pitch, yaw)`` are SciPy's
-    extrinsic ``"xyz"`` Euler angles.
-
-    Parameters
-    ----------
-    moorpy : module
-        The ``moorpy`` package.
-    robot : cdpr_fast.robot.Robot
-    l0 : numpy.ndarray, shape (m,)
-        Unstrained lengths [m].
-    added_mass : float
-        Mass added at the COM [kg].
-    wrench : numpy.ndarray, shape (6,)
-        External force [N] and moment about the reference point [N m], world frame.
-
-    Returns
-    -------
-    MoorPyForward
-    """
-    from scipy.spatial.transform import Rotation
-
-    home = np.concatenate([robot.home_pose.position, robot.home_pose.rotation])
-    system = moorpy.System(depth=MOORPY_DEPTH, rho=0.0, g=float(robot.gravity))
-    body = system.addBody(
-        0,
-        home,
-        m=float(robot.platform.mass + added_mass),
-        v=0.0,
-        rCG=np.array(robot.platform.center_of_mass, dtype=float),
-        f6Ext=np.array(wrench, dtype=float),
-    )
-    for i in range(robot.m):
-        name = f"cable{i}"
-        system.lineTypes[name] = {
-            "name": name,
-            "m": float(robot.linear_density[i]),
-            "d_vol": 0.0,
-            "w": float(robot.weight_per_length[i]),
-            "EA": float(robot.axial_stiffness[i]),
-        }
-        a = system.addPoint(1, np.array(robot.exit_points[i], dtype=float))
-        b = system.addPoint(1, np.array(robot.attachments[i], dtype=float), body=body.number)
-        system.addLine(float(l0[i]), name, pointA=a.number, pointB=b.number)
-    nan = np.full(robot.m, math.nan)
-    saved_hook = sys.breakpointhook
-    sys.breakpointhook = _refuse_breakpoint
+def _moorpy_forward(
+    harness: Any, robot: Any, l0: FloatArray, added_mass: float, wrench: FloatArray
+) -> tuple[Any, str]:
+    """The harness's ``moorpy_equilibrium`` of one load case, or ``(None, why)`` if it failed."""
     try:
-        system.initialize()
-        system.solveEquilibrium(tol=MOORPY_EQ_TOL, maxIter=200)
-    except Exception as exc:  # MoorPy's SolveError, LineError, CatenaryError, ...
-        return MoorPyForward(
-            position=nan[:3], rotation=nan[:3], tensions=nan, ok=False, note=str(exc)[:80]
-        )
-    finally:
-        sys.breakpointhook = saved_hook
-    types = [line.info.get("ProfileType") for line in system.lineList]
-    if any(t != 1 for t in types):
-        return MoorPyForward(
-            position=nan[:3], rotation=nan[:3], tensions=nan, ok=False, note=f"profiles {types}"
-        )
-    return MoorPyForward(
-        position=np.array(body.r6[:3]),
-        rotation=Rotation.from_euler("xyz", np.array(body.r6[3:])).as_rotvec(),
-        tensions=np.array([line.TB for line in system.lineList]),
-        ok=True,
-    )
+        return harness.moorpy_equilibrium(robot, l0, added_mass=added_mass, wrench=wrench), ""
+    except Exception as exc:  # MoorPy's SolveError, LineError, ...; a line on a fallback profile
+        return None, str(exc)[:80]
 
 
 def _status_name(code: int) -> str:
@@ -850,7 +393,7 @@ def _quiet_batch(func: Callable[[], T]) -> Callable[[], T]:
 @section("catenary")
 def bench_catenary(cfg: Config) -> SectionResult:
     """Inverse single-cable solves: cdpr_fast batch/scalar vs MoorPy vs SciPy."""
-    cases = random_cases(cfg.n, cfg.seed, cfg.ea_over_wl_max)
+    cases = catenary_scipy.random_cases(cfg.n, cfg.seed, cfg.ea_over_wl_max)
     n_loop = min(cfg.n_loop, cfg.n)
     loop_cases = _subset(cases, n_loop)
     rows: list[Row] = []
@@ -900,39 +443,29 @@ def bench_catenary(cfg: Config) -> SectionResult:
         seconds, (fx_s, fz_s) = median_time(scalar_loop, cfg.repeats)
         finish(scalar_name, seconds, n_loop, fx_s, fz_s, "")
 
-    catenary, why = _import_moorpy()
+    harness, why = _import_moorpy_harness()
     for label, tol in (("tight Tol=1e-13*L0", None), ("default Tol=1e-6", 1e-6)):
         name = f"MoorPy catenary ({label})"
-        if catenary is None:
+        if harness is None:
             rows.append(Row(method=name, solves=n_loop, seconds=None, note=why))
             continue
 
         def moorpy_loop(tol: float | None = tol) -> tuple[FloatArray, FloatArray]:
-            out = np.array([moorpy_solve(catenary, case, tol) for case in loop_cases])
+            out = np.array([_moorpy_forces(harness, case, tol) for case in loop_cases])
             return out[:, 0], out[:, 1]
 
-        saved_hook = sys.breakpointhook
-        sys.breakpointhook = _refuse_breakpoint
-        try:
-            seconds, (fx_m, fz_m) = median_time(moorpy_loop, cfg.repeats)
-        finally:
-            sys.breakpointhook = saved_hook
+        seconds, (fx_m, fz_m) = median_time(moorpy_loop, cfg.repeats)
         finish(name, seconds, n_loop, fx_m, fz_m, "")
 
-    try:
-        from scipy.optimize import root
-    except ImportError as exc:
-        rows.append(Row(method="scipy.optimize.root", solves=n_loop, seconds=None, note=str(exc)))
-    else:
+    def scipy_loop() -> tuple[FloatArray, FloatArray]:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            out = np.array([catenary_scipy.solve_root(*case) for case in loop_cases])
+        return out[:, 0], out[:, 1]
 
-        def scipy_loop() -> tuple[FloatArray, FloatArray]:
-            with warnings.catch_warnings(), np.errstate(all="ignore"):
-                warnings.simplefilter("ignore", RuntimeWarning)
-                out = np.array([scipy_solve(root, case) for case in loop_cases])
-            return out[:, 0], out[:, 1]
-
-        seconds, (fx_p, fz_p) = median_time(scipy_loop, cfg.repeats)
-        finish(f"scipy.optimize.root hybr (xtol={SCIPY_XTOL:g})", seconds, n_loop, fx_p, fz_p, "")
+    seconds, (fx_p, fz_p) = median_time(scipy_loop, cfg.repeats)
+    xtol = catenary_scipy.SCIPY_XTOL
+    finish(f"scipy.optimize.root hybr (xtol={xtol:g})", seconds, n_loop, fx_p, fz_p, "")
 
     # Disagreement with the reference: cdpr_fast batch if available, else tight MoorPy.
     ref_name = next((r.method for r in rows if r.seconds is not None and r.method in results), "")
@@ -968,7 +501,7 @@ def bench_catenary_big(cfg: Config) -> SectionResult:
     if cat is None:
         rows = [Row(method=name, solves=cfg.big, seconds=None, note=why)]
         return SectionResult(title="Inverse catenary, big batch", rows=rows, baseline=name)
-    cases = random_cases(cfg.big, cfg.seed + 1, cfg.ea_over_wl_max)
+    cases = catenary_scipy.random_cases(cfg.big, cfg.seed + 1, cfg.ea_over_wl_max)
     args = tuple(cases[k] for k in ("x", "z", "l0", "weight", "ea"))
     repeats = max(1, min(cfg.repeats, 3))
     seconds, res = median_time(lambda: cat.solve(*args), repeats)
@@ -1049,16 +582,11 @@ def _bench_inverse_robot(cfg: Config, name: str, seed: int) -> SectionResult:
     )
     rows += [row_base, row_one, row_spring]
 
-    try:
-        from scipy.optimize import minimize
-    except ImportError as exc:
-        rows.append(Row(method="scipy SLSQP", solves=0, seconds=None, note=str(exc)))
-        return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
     n_sub = min(cfg.n_slsqp, len(solved))
     slow_repeats = max(1, min(cfg.repeats, 3))
 
-    def slsqp_loop() -> list[SlsqpSolution]:
-        return [SlsqpInverse(robot, pose).solve(minimize) for pose in solved[:n_sub]]
+    def slsqp_loop() -> list[statics_slsqp.SlsqpSolution]:
+        return [statics_slsqp.SlsqpInverse(robot, pose).solve() for pose in solved[:n_sub]]
 
     seconds, sols = median_time(slsqp_loop, slow_repeats)
     good = np.array([s.solved for s in sols])
@@ -1071,7 +599,7 @@ def _bench_inverse_robot(cfg: Config, name: str, seed: int) -> SectionResult:
         dl0 = float(np.max(np.abs(l0 - batch.unstrained_lengths[:n_sub][good])))
         note += f"; max |dL0| {dl0:.1e} m"
     row_slsqp = Row(
-        method=f"scipy SLSQP, analytic gradients (ftol={SLSQP_FTOL:g})",
+        method=f"scipy SLSQP, analytic gradients (ftol={statics_slsqp.SLSQP_FTOL:g})",
         solves=n_sub,
         seconds=seconds,
         failures=int((~good).sum()),
@@ -1089,7 +617,7 @@ def _bench_inverse_robot(cfg: Config, name: str, seed: int) -> SectionResult:
     if unsolved.size:
         parts = []
         for k in unsolved:
-            t = SlsqpInverse(robot, poses[k]).solve(minimize)
+            t = statics_slsqp.SlsqpInverse(robot, poses[k]).solve()
             found = (
                 f"min tau_B {float(np.min(t.tensions)):.3g} N, "
                 f"max L0/chord {t.max_length_ratio:.3g}"
@@ -1192,37 +720,37 @@ def bench_forward_statics(cfg: Config) -> SectionResult:
         f"statuses: {_status_counts(batch.status)}",
         f"{os.cpu_count()} logical CPUs; cdpr_fast timings median of {cfg.repeats} runs",
     ]
-    try:
-        import moorpy
-    except ImportError as exc:
-        rows.append(
-            Row(method="MoorPy solveEquilibrium", solves=n_sub, seconds=None, note=str(exc))
-        )
+    harness, why = _import_moorpy_harness()
+    if harness is None:
+        rows.append(Row(method="MoorPy solveEquilibrium", solves=n_sub, seconds=None, note=why))
         return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
     slow_repeats = max(1, min(cfg.repeats, 3))
 
-    def moorpy_loop() -> list[MoorPyForward]:
-        return [moorpy_forward(moorpy, robot, l0, masses[k], wrenches[k]) for k in range(n_sub)]
+    def moorpy_loop() -> list[tuple[Any, str]]:
+        return [
+            _moorpy_forward(harness, robot, l0, float(masses[k]), wrenches[k]) for k in range(n_sub)
+        ]
 
     seconds, mp = median_time(moorpy_loop, slow_repeats)
-    good = np.array([r.ok for r in mp]) & np.asarray(batch.status[:n_sub] == 0)
+    eqs = [r for r, _ in mp]
+    good = np.array([r is not None for r in eqs]) & np.asarray(batch.status[:n_sub] == 0)
     diff, note = None, ""
     if good.any():
-        tau = np.array([r.tensions for r in mp])[good]
+        both = [eqs[k] for k in np.flatnonzero(good)]
         ref_tau = batch.tensions[:n_sub][good]
-        diff = float(np.max(np.abs(tau - ref_tau) / ref_tau))
+        diff = float(np.max(np.abs(np.array([r.tensions for r in both]) - ref_tau) / ref_tau))
         poses = batch.poses[:n_sub][good]
-        dp = np.max(np.abs(np.array([r.position for r in mp])[good] - poses[:, :3]))
-        dr = np.max(np.abs(np.array([r.rotation for r in mp])[good] - poses[:, 3:]))
+        dp = np.max(np.abs(np.array([r.position for r in both]) - poses[:, :3]))
+        dr = np.max(np.abs(np.array([r.rotation for r in both]) - poses[:, 3:]))
         note = f"max |dp| {dp:.1e} m, max |drot| {dr:.1e} rad"
-    why_failed = sorted({r.note for r in mp if not r.ok})
+    why_failed = sorted({why for r, why in mp if r is None})
     if why_failed:
         note += f" MoorPy failures: {why_failed}"
     row_mp = Row(
-        method=f"MoorPy solveEquilibrium (tol={MOORPY_EQ_TOL:g})",
+        method=f"MoorPy solveEquilibrium (tol={harness.MOORPY_EQ_TOL:g})",
         solves=n_sub,
         seconds=seconds,
-        failures=sum(not r.ok for r in mp),
+        failures=sum(r is None for r in eqs),
         max_rel_diff=diff,
         note=note,
     )
@@ -1237,11 +765,8 @@ def bench_forward_statics(cfg: Config) -> SectionResult:
 
 
 # --------------------------------------------------------------------------------------------
-# Dynamics: the robot DSM and its Wittrick–Williams search written directly in NumPy
+# Dynamics: the robot DSM and its Wittrick–Williams search, Rust against the NumPy oracle
 # --------------------------------------------------------------------------------------------
-
-DSM_STATIC_OMEGA_BAR = 1e-6
-"""Below this ``|ω̄|`` the cable DSM takes its static form (physics.md §4.3)."""
 
 DSM_MODES = 20
 DSM_RTOL = 1e-10
@@ -1250,213 +775,6 @@ DSM_FRF_HZ = (0.1, 20.0, 10_000)
 
 DSM_MIN_REPEATS = 15
 """The dsm section's calls take milliseconds: at least this many timed runs each."""
-
-WW_MAX_HALVINGS = 200
-
-
-def _skew(v: FloatArray) -> FloatArray:
-    """``[v]×`` of vectors ``(..., 3)``, shape ``(..., 3, 3)``."""
-    x, y, z = v[..., 0], v[..., 1], v[..., 2]
-    o = np.zeros_like(x)
-    rows = [np.stack(r, axis=-1) for r in ((o, -z, y), (z, o, -x), (-y, x, o))]
-    return np.stack(rows, axis=-2)
-
-
-def _rotation_matrix(phi: FloatArray) -> FloatArray:
-    """Rotation matrix of a rotation vector (Rodrigues)."""
-    angle = float(np.linalg.norm(phi))
-    if angle < 1e-12:
-        return np.eye(3) + _skew(phi)
-    k = _skew(phi / angle)
-    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
-
-
-class NumpyDsm:
-    """Robot dynamic stiffness of physics.md §4.3–5.2, written directly in NumPy.
-
-    For the benchmark only (the package computes this in Rust): the per-cable chord-frame
-    parameters of §4.1 from a catenary statics result (``T = e_c · (F_B − (w L0 / 2) e_z)``
-    with ``F_B = −statics.forces[i]``), the undamped 3×3 clamped DSM of §4.3 (static form for
-    ``|ω̄| < 1e-6``), the robot DSM ``Σ Gᵢᵀ R_c K_B R_cᵀ Gᵢ + K_geo − ω² M_p`` of §5.1 with
-    ``K_geo = −Σ [fᵢ]×[rᵢ]× − [f_g]×[c]×`` (forces on the platform, weight at the COM lever
-    ``c = R c_p``) and ``M_p`` about the reference point, the Sturm count as the number of
-    negative eigenvalues (``np.linalg.eigvalsh``) and the cable counts ``J0`` of §5.2.
-    Everything is vectorised over frequencies and cables. A rigid (6 DOF) platform; an external
-    wrench of the statics result is taken at the reference point (no geometric term).
-
-    Parameters
-    ----------
-    robot : cdpr_fast.robot.Robot
-    statics : cdpr_fast.statics.StaticsResult
-        A catenary statics solution of ``robot``.
-    """
-
-    def __init__(self, robot: Any, statics: Any) -> None:
-        if robot.dof != 6:
-            raise ValueError("NumpyDsm handles rigid (6 DOF) platforms only")
-        rot = _rotation_matrix(np.asarray(statics.pose.rotation, dtype=float))
-        lever = np.asarray(robot.attachments, dtype=float) @ rot.T
-        chord = np.asarray(statics.pose.position, dtype=float) + lever
-        chord = chord - np.asarray(robot.exit_points, dtype=float)
-        length = np.linalg.norm(chord, axis=1)
-        e_c = chord / length[:, None]
-        e_z = np.array([0.0, 0.0, 1.0])
-        normal = e_z - e_c[:, 2:3] * e_c  # upward normal in the vertical plane
-        vertical = np.linalg.norm(normal, axis=1) < 1e-12  # any normal will do (q = 0)
-        normal[vertical] = np.array([1.0, 0.0, 0.0]) - e_c[vertical, :1] * e_c[vertical]
-        e_n = normal / np.linalg.norm(normal, axis=1)[:, None]
-        e_v = np.cross(e_c, e_n)
-        w = np.asarray(robot.weight_per_length, dtype=float)
-        l0 = np.asarray(statics.unstrained_lengths, dtype=float)
-        ea = np.asarray(robot.axial_stiffness, dtype=float)
-        f_b = -np.asarray(statics.forces, dtype=float)
-        tension = np.einsum("ij,ij->i", e_c, f_b - (0.5 * w * l0)[:, None] * e_z)
-        q = w * np.hypot(e_c[:, 0], e_c[:, 1])
-        sag = q * length**2 / (8.0 * tension)
-        self.effective_length = length * (1.0 + 8.0 * (sag / length) ** 2)
-        self.ql_over_t = q * length / tension
-        self.lambda2 = self.ql_over_t**2 * ea * length / (tension * self.effective_length)
-        self.tension = tension
-        self.chord = length
-        self.ea_over_le = ea / self.effective_length
-        self.t_over_l = tension / length
-        self.wbar_per_omega = length * np.sqrt(np.asarray(robot.linear_density) / tension)
-        frame = np.stack([e_c, e_n, e_v], axis=-1)  # R_c, columns e_c, e_n, e_v
-        g = np.zeros((robot.m, 3, 6))
-        g[:, :, :3] = np.eye(3)
-        g[:, :, 3:] = -_skew(lever)
-        self.chord_g = np.swapaxes(frame, 1, 2) @ g  # R_cᵀ Gᵢ, (m, 3, 6)
-        self.chord_g_t = np.swapaxes(self.chord_g, 1, 2).copy()
-        mass = float(robot.platform.mass + statics.added_mass)
-        com = rot @ np.asarray(robot.platform.center_of_mass, dtype=float)
-        f_g = np.array([0.0, 0.0, -mass * float(robot.gravity)])
-        forces = np.asarray(statics.forces, dtype=float)
-        self.k_geo = np.zeros((6, 6))
-        self.k_geo[3:, 3:] = -np.einsum("iab,ibc->ac", _skew(forces), _skew(lever))
-        self.k_geo[3:, 3:] -= _skew(f_g) @ _skew(com)
-        c_x = _skew(com)
-        i_g = rot @ np.asarray(robot.platform.inertia, dtype=float) @ rot.T
-        self.mass = np.block(
-            [[mass * np.eye(3), -mass * c_x], [mass * c_x, i_g - mass * c_x @ c_x]]
-        )
-
-    def omega_bar(self, omega: FloatArray) -> FloatArray:
-        """``ω̄ = ω l √(m/T)`` per frequency and cable, ``(n, m)``."""
-        return np.asarray(omega, dtype=float)[:, None] * self.wbar_per_omega
-
-    def cable_blocks(self, omega: FloatArray) -> FloatArray:
-        """Clamped cable DSMs ``K_B`` in the chord frame ``(e_c, e_n, e_v)``, ``(n, m, 3, 3)``."""
-        wb = self.omega_bar(omega)
-        lam2 = self.lambda2
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s, c = np.sin(0.5 * wb), np.cos(0.5 * wb)
-            delta_s = wb**3 * c + lam2 * (2.0 * s - wb * c)
-            k_a = self.ea_over_le * wb**3 * c / delta_s
-            k_ap = self.ea_over_le * self.ql_over_t * wb**2 * (wb * c - 2.0 * s) / (2.0 * delta_s)
-            num = wb**3 * np.cos(wb) + lam2 * ((1.0 + 0.25 * wb**2) * np.sin(wb) - wb)
-            k_ww = self.t_over_l * wb * num / (2.0 * s * delta_s)
-            k_vv = self.t_over_l * wb / np.tan(wb)
-        static = np.abs(wb) < DSM_STATIC_OMEGA_BAR
-        kb = np.zeros((*wb.shape, 3, 3))
-        kb[..., 0, 0] = np.where(static, self.ea_over_le / (1.0 + lam2 / 12.0), k_a)
-        kb[..., 0, 1] = kb[..., 1, 0] = np.where(static, 0.0, k_ap)
-        kb[..., 1, 1] = np.where(static, self.t_over_l, k_ww)
-        kb[..., 2, 2] = np.where(static, self.t_over_l, k_vv)
-        return kb
-
-    def undamped(self, omega: FloatArray) -> FloatArray:
-        """Undamped robot DSM ``K_R(ω)``, ``(n, 6, 6)``."""
-        omega = np.asarray(omega, dtype=float)
-        cables = (self.chord_g_t @ self.cable_blocks(omega) @ self.chord_g).sum(axis=1)
-        return cables + self.k_geo - (omega**2)[:, None, None] * self.mass
-
-    def sturm(self, omega: FloatArray) -> npt.NDArray[np.int64]:
-        """Negative eigenvalues of the symmetrised ``K_R(ω)``, ``(n,)``."""
-        k = self.undamped(omega)
-        lam = np.linalg.eigvalsh(0.5 * (k + np.swapaxes(k, 1, 2)))
-        return np.count_nonzero(lam < 0.0, axis=1)
-
-    def j0(self, omega: FloatArray) -> npt.NDArray[np.int64]:
-        """``Σᵢ J0ᵢ(ω)``: clamped-cable natural frequencies below ω (physics.md §5.2), ``(n,)``."""
-        wb = self.omega_bar(omega)
-        beta = 0.5 * wb
-        n0 = np.floor((beta + 0.5 * np.pi) / np.pi)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            f = np.tan(beta) - beta + 4.0 * beta**3 / self.lambda2
-        sym = np.where(self.lambda2 == 0.0, n0, n0 - 1.0 + (f > 0.0))
-        sym = np.where(beta <= 0.5 * np.pi, 0.0, sym)
-        total = np.floor(wb / (2.0 * np.pi)) + np.floor(wb / np.pi) + sym
-        return total.sum(axis=1).astype(np.int64)
-
-    def counts(self, omega: FloatArray) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
-        """Wittrick–Williams parts ``(Σ J0ᵢ, s{K_R})`` at each ω."""
-        return self.j0(omega), self.sturm(omega)
-
-    def natural_frequencies(self, n_modes: int, rtol: float) -> FloatArray:
-        """The first ``n_modes`` natural frequencies [Hz] by Wittrick–Williams bisection."""
-        omega = wittrick_williams(
-            lambda w: np.add(*self.counts(w)),
-            self.undamped(np.zeros(1))[0],
-            self.mass,
-            n_modes,
-            rtol,
-        )
-        return omega / (2.0 * np.pi)
-
-
-def wittrick_williams(
-    count: Callable[[FloatArray], npt.NDArray[np.int64]],
-    k_static: FloatArray,
-    mass: FloatArray,
-    n_modes: int,
-    rtol: float,
-) -> FloatArray:
-    """The first ``n_modes`` natural circular frequencies by Wittrick–Williams bisection.
-
-    The bracket's top starts at the largest frequency of the static stiffness with the
-    platform mass and doubles until ``J(ω_top) >= n_modes``; a grid of ``max(64, 8 n) + 1``
-    frequencies over ``[0, ω_top]`` brackets every mode, and all brackets are then halved
-    together (one batched count per halving) until ``hi − lo <= rtol · hi``.
-
-    Parameters
-    ----------
-    count : callable
-        ``J(ω)`` at an array of circular frequencies.
-    k_static : numpy.ndarray, shape (dof, dof)
-        ``K_R(0)``.
-    mass : numpy.ndarray, shape (dof, dof)
-        ``M_p``.
-    n_modes : int
-    rtol : float
-
-    Returns
-    -------
-    numpy.ndarray, shape (n_modes,)
-        Bracket midpoints [rad/s].
-    """
-    if int(count(np.zeros(1))[0]) != 0:
-        raise RuntimeError("unstable equilibrium: J(0) != 0")
-    inv_chol = np.linalg.inv(np.linalg.cholesky(mass))
-    lam = np.linalg.eigvalsh(inv_chol @ (0.5 * (k_static + k_static.T)) @ inv_chol.T)
-    w_top = math.sqrt(max(float(lam.max()), 1e-12))
-    for _ in range(WW_MAX_HALVINGS):
-        if int(count(np.array([w_top]))[0]) >= n_modes:
-            break
-        w_top *= 2.0
-    grid = np.linspace(0.0, w_top, max(64, 8 * n_modes) + 1)
-    on_grid = np.maximum.accumulate(count(grid))
-    ks = np.arange(1, n_modes + 1)
-    upper = np.searchsorted(on_grid, ks, side="left")
-    lo, hi = grid[upper - 1], grid[upper]
-    for _ in range(WW_MAX_HALVINGS):
-        active = np.flatnonzero(hi - lo > rtol * hi)
-        if active.size == 0:
-            break
-        mid = 0.5 * (lo[active] + hi[active])
-        above = count(mid) >= ks[active]
-        hi[active[above]] = mid[above]
-        lo[active[~above]] = mid[~above]
-    return 0.5 * (lo + hi)
 
 
 def _load_average() -> str:
@@ -1520,7 +838,7 @@ def bench_dsm(cfg: Config) -> list[SectionResult]:
 
         def rust_loop() -> FloatArray:
             dof = robot.dof
-            return wittrick_williams(
+            return dsm_numpy.wittrick_williams(
                 lambda w: np.add(*core.counts(np.ascontiguousarray(w))),
                 core.undamped(np.zeros(1)).reshape(dof, dof),
                 core.mass_matrix().reshape(dof, dof),
@@ -1530,14 +848,14 @@ def bench_dsm(cfg: Config) -> list[SectionResult]:
 
         t_rloop, w_rloop = timed("rloop", rust_loop)
         t_np, f_np = timed(
-            "numpy", lambda: NumpyDsm(robot, st).natural_frequencies(DSM_MODES, DSM_RTOL)
+            "numpy", lambda: dsm_numpy.NumpyDsm(robot, st).natural_frequencies(DSM_MODES, DSM_RTOL)
         )
 
     def rel(f: FloatArray) -> float:
         return float(np.max(np.abs(f - f_ref) / f_ref))
 
     f_rloop = w_rloop / (2.0 * np.pi)
-    ref = NumpyDsm(robot, st)
+    ref = dsm_numpy.NumpyDsm(robot, st)
     counter = {"calls": 0, "omegas": 0}
 
     def counting(w: FloatArray) -> npt.NDArray[np.int64]:
@@ -1545,7 +863,9 @@ def bench_dsm(cfg: Config) -> list[SectionResult]:
         counter["omegas"] += w.size
         return np.add(*ref.counts(w))
 
-    wittrick_williams(counting, ref.undamped(np.zeros(1))[0], ref.mass, DSM_MODES, DSM_RTOL)
+    dsm_numpy.wittrick_williams(
+        counting, ref.undamped(np.zeros(1))[0], ref.mass, DSM_MODES, DSM_RTOL
+    )
     rows_nf = [
         Row(method=base_nf, solves=1, seconds=t_warm, note="incl. mode shapes and labels"),
         Row(
@@ -1555,14 +875,14 @@ def bench_dsm(cfg: Config) -> list[SectionResult]:
             note="builds the Rust DSM model",
         ),
         Row(
-            method="this script's W-W loop on cdpr_fast core.counts",
+            method="the oracle's W-W loop on cdpr_fast core.counts",
             solves=1,
             seconds=t_rloop,
             max_rel_diff=rel(f_rloop),
             note="same search as the NumPy row, no mode shapes",
         ),
         Row(
-            method="NumPy DSM + W-W loop (this script)",
+            method="NumPy DSM + W-W loop (oracle)",
             solves=1,
             seconds=t_np,
             max_rel_diff=rel(f_np),
@@ -1632,14 +952,14 @@ def bench_dsm(cfg: Config) -> list[SectionResult]:
             note="receptance K_R^-1 and accelerance",
         ),
         Row(
-            method="NumPy undamped K_R (this script)",
+            method="NumPy undamped K_R (oracle)",
             solves=n_freq,
             seconds=t_np_und,
             max_rel_diff=float(np.nanmax(k_diff)),
             note=f"median rel diff {np.nanmedian(k_diff):.1e}",
         ),
         Row(
-            method="NumPy counts, eigvalsh (this script)",
+            method="NumPy counts, eigvalsh (oracle)",
             solves=n_freq,
             seconds=t_np_cnt,
             failures=mismatch,
@@ -1669,7 +989,7 @@ def bench_dsm(cfg: Config) -> list[SectionResult]:
 # --------------------------------------------------------------------------------------------
 
 SWEEP_GRID = {"x": (-1.5, 1.5, 20), "y": (-1.5, 1.5, 20), "z": (0.4, 2.2, 10)}
-"""The R8 grid of the sweep section (issue 5: 20×20×10)."""
+"""The R8 grid of the sweep section (20×20×10, docs/workspace.md#benchmark-grid)."""
 
 SWEEP_MAX_REPEATS = 3
 
@@ -1770,8 +1090,9 @@ def bench_sweep(cfg: Config) -> SectionResult:
 
     f1 = res.data["first_frequency_dsm"][ok]
     notes = [
-        f"{n} poses: {_status_counts(res.status)}; all quantities {t_all:.2f} s (target <= 10 s; "
-        f"issue 5's set statics + stiffness + frequency {times['+ stiffness + frequency']:.2f} s)",
+        f"{n} poses: {_status_counts(res.status)}; all quantities {t_all:.2f} s (target <= 10 s "
+        f"for statics + stiffness + frequency, docs/workspace.md#benchmark-grid: "
+        f"{times['+ stiffness + frequency']:.2f} s)",
         f"2-core speed-up {t_seq / t_all:.2f}x (parallel=False {t_seq:.2f} s; one more "
         f"parallel run used {busy:.2f} CPU-s per wall-s); every res.data "
         f"array and the statuses np.array_equal(equal_nan=True): {identical}",

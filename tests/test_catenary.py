@@ -1,4 +1,4 @@
-"""Physics and API checks of cdpr_fast.catenary (physics notes §2 and §6 items 1, 5)."""
+"""Physics and API checks of cdpr_fast.catenary (docs/catenary.md, docs/references.md)."""
 
 from __future__ import annotations
 
@@ -51,7 +51,7 @@ def random_cases(n: int, seed: int) -> dict[str, np.ndarray]:
 
 
 def endpoint_mp(fx, fz, l0, w, ea):
-    """Irvine's direct formulas (physics notes §2.2) in 60-digit arithmetic."""
+    """Irvine's direct formulas (docs/catenary.md#end-point) in 60-digit arithmetic."""
     fa = fz - w * l0
     tb = mpmath.sqrt(fx**2 + fz**2)
     ta = mpmath.sqrt(fx**2 + fa**2)
@@ -60,7 +60,7 @@ def endpoint_mp(fx, fz, l0, w, ea):
     return x, z
 
 
-# --- reference values (physics notes §6 item 5) -------------------------------------------
+# --- reference values (docs/references.md#single-cable-reference-table) ------------------
 
 REFERENCE = [
     # fx, fz, l0, rho, ea, x_B, z_B, c_xx, c_xz, c_zz (as printed there)

@@ -1,9 +1,8 @@
-"""Dynamic stiffness and natural frequencies (physics notes §4–5, §6 items 2–4)."""
+"""Dynamic stiffness and natural frequencies (docs/dynamics.md, docs/references.md#dsm-checks)."""
 
 from __future__ import annotations
 
 import itertools
-from pathlib import Path
 
 import cdpr_fast.catenary as cat
 import numpy as np
@@ -14,21 +13,17 @@ from cdpr_fast import statics as S
 from cdpr_fast.errors import InvalidInputError, ModelValidityWarning
 from cdpr_fast.robot import Cable, Platform, Robot
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-ROBOTS = {n: Robot.from_toml(EXAMPLES / f"{n}.toml") for n in ("r8", "cogiro", "fc8", "camera4")}
-
-
-def statics(name: str) -> S.StaticsResult:
-    robot = ROBOTS[name]
-    return S.inverse_statics(robot, robot.home_pose)
+NAMES = ("r8", "cogiro", "fc8", "camera4")
 
 
 # --- the cable DSM ---------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("name", list(ROBOTS))
-def test_robot_dsm_is_symmetric_and_zero_frequency_is_the_static_stiffness(name):
-    robot, st = ROBOTS[name], statics(name)
+@pytest.mark.parametrize("name", NAMES)
+def test_robot_dsm_is_symmetric_and_zero_frequency_is_the_static_stiffness(
+    name, robots, home_statics
+):
+    robot, st = robots[name], home_statics[name]
     k = D.dynamic_stiffness(robot, st, [0.0, 3.0, 17.0])
     assert np.abs(k.imag).max() == 0.0
     for kk in k.real:
@@ -39,8 +34,8 @@ def test_robot_dsm_is_symmetric_and_zero_frequency_is_the_static_stiffness(name)
     assert np.abs(k[0].real - ks).max() <= 1e-2 * np.abs(ks).max()
 
 
-def test_cable_blocks_tend_to_the_catenary_stiffness_at_zero_frequency():
-    robot, st = ROBOTS["cogiro"], statics("cogiro")
+def test_cable_blocks_tend_to_the_catenary_stiffness_at_zero_frequency(robots, home_statics):
+    robot, st = robots["cogiro"], home_statics["cogiro"]
     core = D.dsm_core(robot, st)
     blocks = core.cable_blocks(np.array([0.0])).reshape(robot.m, 3, 3)
     b_world = st.pose.transform(robot.attachments)
@@ -55,8 +50,8 @@ def test_cable_blocks_tend_to_the_catenary_stiffness_at_zero_frequency():
         assert np.abs(blocks[i] - k[i]).max() <= 2e-3 * np.abs(k[i]).max()
 
 
-def test_massless_cables_give_the_spring_geometric_frequencies():
-    robot = ROBOTS["r8"].with_cable_properties(linear_density=1e-9)
+def test_massless_cables_give_the_spring_geometric_frequencies(robots):
+    robot = robots["r8"].with_cable_properties(linear_density=1e-9)
     st = S.inverse_statics(robot, robot.home_pose)
     dsm = D.natural_frequencies(robot, st, n_modes=6)
     sg = D.natural_frequencies(robot, st, method="spring-geometric")
@@ -67,8 +62,8 @@ def test_massless_cables_give_the_spring_geometric_frequencies():
     assert all(label == "platform" for label in dsm.labels)
 
 
-def test_wittrick_williams_count_is_monotone_and_matches_the_modes():
-    robot, st = ROBOTS["cogiro"], statics("cogiro")
+def test_wittrick_williams_count_is_monotone_and_matches_the_modes(robots, home_statics):
+    robot, st = robots["cogiro"], home_statics["cogiro"]
     core = D.dsm_core(robot, st)
     w = np.linspace(0, 2 * np.pi * 12, 4001)
     j0, s = core.counts(w)
@@ -85,8 +80,8 @@ def test_wittrick_williams_count_is_monotone_and_matches_the_modes():
 
 @pytest.mark.parametrize("name", ["r8", "cogiro"])
 @pytest.mark.filterwarnings("ignore::cdpr_fast.errors.ModelValidityWarning")
-def test_first_ten_modes_agree_with_the_fe_model_of_the_whole_robot(name):
-    robot, st = ROBOTS[name], statics(name)
+def test_first_ten_modes_agree_with_the_fe_model_of_the_whole_robot(name, robots, home_statics):
+    robot, st = robots[name], home_statics[name]
     dsm = D.natural_frequencies(robot, st, n_modes=10)
     fe = D.natural_frequencies(robot, st, method="fe", n_modes=10, elements=60)
     np.testing.assert_allclose(fe.frequencies, dsm.frequencies, rtol=5e-3)
@@ -97,8 +92,8 @@ def test_first_ten_modes_agree_with_the_fe_model_of_the_whole_robot(name):
     assert n_fe == n_dsm
 
 
-def test_fe_chain_converges_to_the_dsm_as_elements_grow():
-    robot, st = ROBOTS["cogiro"], statics("cogiro")
+def test_fe_chain_converges_to_the_dsm_as_elements_grow(robots, home_statics):
+    robot, st = robots["cogiro"], home_statics["cogiro"]
     omega = np.array([2 * np.pi * 3.0])
     exact = D.dsm_core(robot, st).cable_blocks(omega).reshape(robot.m, 3, 3)
     errors = []
@@ -111,9 +106,9 @@ def test_fe_chain_converges_to_the_dsm_as_elements_grow():
     assert errors[-1] <= 5e-3
 
 
-def test_fe_model_against_a_dense_eigensolution_of_one_clamped_chain():
+def test_fe_model_against_a_dense_eigensolution_of_one_clamped_chain(robots, home_statics):
     """The FE search (counts) against scipy's eigh of the same chain, assembled here."""
-    robot, st = ROBOTS["camera4"], statics("camera4")
+    robot, st = robots["camera4"], home_statics["camera4"]
     n_el = 12
     core = D.dsm_core(robot, st, elements=n_el)
     # Cable-only clamped modes: counts of the chain alone are the jumps of J0 (FE) when the
@@ -192,8 +187,8 @@ def test_repeated_frequencies_of_a_symmetric_robot_come_with_their_multiplicity(
     assert int(j0b[0] + sb[0]) - int(j0a[0] + sa[0]) >= 2
 
 
-def test_frf_peaks_sit_on_the_natural_frequencies():
-    robot, st = ROBOTS["cogiro"], statics("cogiro")
+def test_frf_peaks_sit_on_the_natural_frequencies(robots, home_statics):
+    robot, st = robots["cogiro"], home_statics["cogiro"]
     modes = D.natural_frequencies(robot, st, fmax=8.0)
     platform = modes.frequencies[np.asarray(modes.labels) == "platform"]
     assert platform.size >= 1
@@ -208,8 +203,8 @@ def test_frf_peaks_sit_on_the_natural_frequencies():
     )
 
 
-def test_spring_models_have_only_platform_modes():
-    robot, st = ROBOTS["r8"], statics("r8")
+def test_spring_models_have_only_platform_modes(robots, home_statics):
+    robot, st = robots["r8"], home_statics["r8"]
     for method in ("spring", "spring-geometric", "sag-static"):
         m = D.natural_frequencies(robot, st, method=method)
         assert m.frequencies.size == robot.dof and (np.diff(m.frequencies) >= 0).all()
@@ -221,8 +216,8 @@ def test_spring_models_have_only_platform_modes():
     assert dsm.frequencies.size > 1 and "cable" in dsm.labels
 
 
-def test_axial_inertia_warning():
-    robot, st = ROBOTS["cogiro"], statics("cogiro")
+def test_axial_inertia_warning(robots, home_statics):
+    robot, st = robots["cogiro"], home_statics["cogiro"]
     with pytest.warns(ModelValidityWarning, match="axial"):
         D.frequency_response(robot, st, [1.0, 60.0])
 
@@ -230,8 +225,8 @@ def test_axial_inertia_warning():
 # --- bad input -------------------------------------------------------------------------------
 
 
-def test_bad_input():
-    robot, st = ROBOTS["r8"], statics("r8")
+def test_bad_input(robots, home_statics):
+    robot, st = robots["r8"], home_statics["r8"]
     with pytest.raises(InvalidInputError, match="omega"):
         D.dynamic_stiffness(robot, st, [-1.0])
     with pytest.raises(InvalidInputError, match="omega"):
@@ -239,7 +234,7 @@ def test_bad_input():
     with pytest.raises(InvalidInputError, match="empty"):
         D.frequency_response(robot, st, [])
     with pytest.raises(InvalidInputError, match="another robot"):
-        D.natural_frequencies(ROBOTS["cogiro"], st)
+        D.natural_frequencies(robots["cogiro"], st)
     with pytest.raises(InvalidInputError, match="method"):
         D.natural_frequencies(robot, st, method="modal")
     with pytest.raises(InvalidInputError, match="fmax"):
@@ -258,8 +253,8 @@ def test_bad_input():
     assert empty.frequencies.size == 0
 
 
-def test_log_determinant_dips_at_the_natural_frequencies():
-    robot, st = ROBOTS["cogiro"], statics("cogiro")
+def test_log_determinant_dips_at_the_natural_frequencies(robots, home_statics):
+    robot, st = robots["cogiro"], home_statics["cogiro"]
     f = D.natural_frequencies(robot, st, n_modes=3).frequencies
     w = 2 * np.pi * np.array([f[0] * (1 - 1e-3), f[0], f[0] * (1 + 1e-3)])
     logabs, phase = D.log_determinant(robot, st, w)

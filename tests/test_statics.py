@@ -1,9 +1,8 @@
-"""Robot statics checks (physics notes §3 and §6 item 4) through the Python API."""
+"""Robot statics checks (docs/statics.md, docs/references.md#robot-checks) via the Python API."""
 
 from __future__ import annotations
 
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,10 +12,7 @@ from cdpr_fast.pose import Pose
 from cdpr_fast.robot import Cable, Platform, Robot
 from scipy.optimize import minimize
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-ROBOTS = {
-    name: Robot.from_toml(EXAMPLES / f"{name}.toml") for name in ("r8", "cogiro", "fc8", "camera4")
-}
+NAMES = ("r8", "cogiro", "fc8", "camera4")
 G = 9.81
 
 
@@ -43,10 +39,10 @@ def point_robot(exits, mass=2.0, ea=1e5, rho=0.0) -> Robot:
 # --- inverse problem -------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("name", list(ROBOTS))
+@pytest.mark.parametrize("name", NAMES)
 @pytest.mark.parametrize("model", ["catenary", "spring"])
-def test_inverse_solution_is_in_equilibrium(name, model):
-    robot = ROBOTS[name]
+def test_inverse_solution_is_in_equilibrium(name, model, robots):
+    robot = robots[name]
     st = S.inverse_statics(robot, robot.home_pose, model=model)
     assert st.success
     res = equilibrium_residual(robot, st)
@@ -55,9 +51,9 @@ def test_inverse_solution_is_in_equilibrium(name, model):
     assert (st.tensions_exit <= robot.tension_max * (1 + 1e-12)).all()
 
 
-@pytest.mark.parametrize("name", list(ROBOTS))
-def test_forward_with_inverse_lengths_returns_the_nominal_pose(name):
-    robot = ROBOTS[name]
+@pytest.mark.parametrize("name", NAMES)
+def test_forward_with_inverse_lengths_returns_the_nominal_pose(name, robots):
+    robot = robots[name]
     home = robot.home_pose
     st = S.inverse_statics(robot, home)
     rot = [0.01, -0.01, 0.005] if robot.platform.kind == "rigid" else [0, 0, 0]
@@ -69,9 +65,9 @@ def test_forward_with_inverse_lengths_returns_the_nominal_pose(name):
     np.testing.assert_allclose(fw.tensions, st.tensions, rtol=1e-8)
 
 
-def test_spring_inverse_matches_scipy_slsqp_with_active_bounds():
+def test_spring_inverse_matches_scipy_slsqp_with_active_bounds(robots):
     """The tension QP against an independent SLSQP solve of the same straight-cable problem."""
-    robot = ROBOTS["r8"].with_cable_properties(tension_min=15.0)
+    robot = robots["r8"].with_cable_properties(tension_min=15.0)
     pose = Pose(position=[0.5, -0.3, 1.4])
     st = S.inverse_statics(robot, pose, model="spring")
     b = pose.transform(robot.attachments)
@@ -95,8 +91,8 @@ def test_spring_inverse_matches_scipy_slsqp_with_active_bounds():
     assert st.at_min.sum() == 2 and "at tension_min" in st.message
 
 
-def test_catenary_tensions_on_the_lower_bound_of_a_fully_constrained_robot():
-    robot = ROBOTS["fc8"]
+def test_catenary_tensions_on_the_lower_bound_of_a_fully_constrained_robot(robots):
+    robot = robots["fc8"]
     tmin = robot.tension_min.max() * 3
     stiff = robot.with_cable_properties(tension_min=tmin)
     st = S.inverse_statics(stiff, stiff.home_pose)
@@ -105,8 +101,8 @@ def test_catenary_tensions_on_the_lower_bound_of_a_fully_constrained_robot():
     assert np.linalg.norm(equilibrium_residual(stiff, st)) <= 1e-9 * stiff.platform.mass * G
 
 
-def test_infeasible_pose_names_cables_and_bounds():
-    robot = ROBOTS["r8"]
+def test_infeasible_pose_names_cables_and_bounds(robots):
+    robot = robots["r8"]
     with pytest.raises(InfeasiblePoseError, match="tension_min") as ei:
         S.inverse_statics(robot, [0.0, 0.0, 1.0, 0.0, 0.0, 0.1])
     assert "'c" in str(ei.value)  # cable names, not indices
@@ -119,8 +115,8 @@ def test_infeasible_pose_names_cables_and_bounds():
     assert "tension_min" in b.messages[1]
 
 
-def test_batch_equals_single_calls_and_is_thread_independent():
-    robot = ROBOTS["cogiro"]
+def test_batch_equals_single_calls_and_is_thread_independent(robots):
+    robot = robots["cogiro"]
     rng = np.random.default_rng(0)
     poses = np.column_stack(
         [
@@ -177,9 +173,9 @@ def test_two_cable_v_and_four_cable_square():
 
 
 @pytest.mark.parametrize("name", ["r8", "cogiro", "fc8", "camera4"])
-def test_catenary_stiffness_symmetric_and_equal_to_forward_differences(name):
-    robot = ROBOTS[name]
-    st = S.inverse_statics(robot, robot.home_pose)
+def test_catenary_stiffness_symmetric_and_equal_to_forward_differences(name, robots, home_statics):
+    robot = robots[name]
+    st = home_statics[name]
     k = S.stiffness_matrix(robot, st)
     assert np.abs(k - k.T).max() <= 1e-9 * np.abs(k).max()
     assert np.linalg.eigvalsh(k).min() > 0
@@ -210,8 +206,8 @@ def test_catenary_stiffness_symmetric_and_equal_to_forward_differences(name):
     )
 
 
-def test_light_cables_tend_to_spring_geometric():
-    robot = ROBOTS["r8"].with_cable_properties(linear_density=1e-8)
+def test_light_cables_tend_to_spring_geometric(robots):
+    robot = robots["r8"].with_cable_properties(linear_density=1e-8)
     st = S.inverse_statics(robot, [0.2, -0.1, 1.1, 0.0, 0.03, 0.0])
     kc = S.stiffness_matrix(robot, st)
     kg = S.stiffness_matrix(robot, st, model="spring-geometric")
@@ -220,9 +216,9 @@ def test_light_cables_tend_to_spring_geometric():
     np.testing.assert_allclose(st.tensions, sp.tensions, rtol=1e-6)
 
 
-def test_sag_softens_the_heavy_robot():
-    robot = ROBOTS["fc8"]
-    st = S.inverse_statics(robot, robot.home_pose)
+def test_sag_softens_the_heavy_robot(robots, home_statics):
+    robot = robots["fc8"]
+    st = home_statics["fc8"]
     kc = S.stiffness_matrix(robot, st)
     ks = S.stiffness_matrix(robot, st, model="spring")
     assert np.linalg.eigvalsh(kc).min() < 0.9 * np.linalg.eigvalsh(ks).min()
@@ -231,8 +227,8 @@ def test_sag_softens_the_heavy_robot():
 # --- pose error ------------------------------------------------------------------------------
 
 
-def test_pose_error_catenary_stiffens_with_load_spring_does_not():
-    robot = ROBOTS["r8"]
+def test_pose_error_catenary_stiffens_with_load_spring_does_not(robots):
+    robot = robots["r8"]
     loads = [0.0, 2.0, 4.0, 6.0, 8.0]
     cat = S.pose_error(robot, robot.home_pose, loads)
     spr = S.pose_error(robot, robot.home_pose, loads, model="spring", commanded="spring")
@@ -248,8 +244,8 @@ def test_pose_error_catenary_stiffens_with_load_spring_does_not():
     assert abs(dz_spr[-1]) == pytest.approx(abs(dz_spr[0]), rel=0.05)
 
 
-def test_pose_error_uncompensated_chord_lengths_drop_the_platform():
-    robot = ROBOTS["cogiro"]
+def test_pose_error_uncompensated_chord_lengths_drop_the_platform(robots):
+    robot = robots["cogiro"]
     pe = S.pose_error(robot, robot.home_pose, [0.0], commanded="chord")
     assert pe.position_error[0, 2] < -1e-3  # the cables stretch and sag: mm-level drop
     wr = S.pose_error(robot, robot.home_pose, [[50.0, 0, 0, 0, 0, 0]])
@@ -271,29 +267,29 @@ def test_pose_error_uncompensated_chord_lengths_drop_the_platform():
         ({"added_mass": -1.0}, "added_mass"),
     ],
 )
-def test_inverse_bad_input(kwargs, field):
-    robot = ROBOTS["r8"]
+def test_inverse_bad_input(kwargs, field, robots):
+    robot = robots["r8"]
     args = {"pose": robot.home_pose, **kwargs}
     with pytest.raises(InvalidInputError, match=field):
         S.inverse_statics(robot, args.pop("pose"), **args)
 
 
-def test_forward_and_stiffness_bad_input():
-    robot = ROBOTS["r8"]
-    st = S.inverse_statics(robot, robot.home_pose)
+def test_forward_and_stiffness_bad_input(robots, home_statics):
+    robot = robots["r8"]
+    st = home_statics["r8"]
     with pytest.raises(InvalidInputError, match="unstrained_lengths"):
         S.forward_statics(robot, [1.0, 2.0])
     with pytest.raises(InvalidInputError, match=r"unstrained_lengths\[3\]"):
         S.forward_statics(robot, np.where(np.arange(8) == 3, -1.0, 2.5))
     with pytest.raises(InvalidInputError, match="another robot"):
-        S.stiffness_matrix(ROBOTS["cogiro"], st)
+        S.stiffness_matrix(robots["cogiro"], st)
     with pytest.raises(InvalidInputError, match="model"):
         S.stiffness_matrix(robot, st, model="beam")
     sp = S.inverse_statics(robot, robot.home_pose, model="spring")
     with pytest.raises(InvalidInputError, match="catenary statics"):
         S.stiffness_matrix(robot, sp, model="catenary")
     with pytest.raises(InvalidInputError, match="point platform"):
-        S.inverse_statics(ROBOTS["camera4"], [0, 0, 5, 0.1, 0, 0])
+        S.inverse_statics(robots["camera4"], [0, 0, 5, 0.1, 0, 0])
     with pytest.raises(InvalidInputError, match="robot"):
         S.inverse_statics("r8.toml", [0, 0, 1])  # type: ignore[arg-type]
     with pytest.warns(InvalidInputWarning):
@@ -301,11 +297,11 @@ def test_forward_and_stiffness_bad_input():
     assert b.status[0] == 0 and b.status[1] == 1
 
 
-def test_forward_spring_from_slack_straight_cables():
+def test_forward_spring_from_slack_straight_cables(robots, home_statics):
     """Catenary-commanded lengths exceed the chords: every straight cable starts slack and the
     spring model's platform must sink until they tighten (Levenberg–Marquardt start)."""
-    robot = ROBOTS["r8"]
-    st = S.inverse_statics(robot, robot.home_pose)
+    robot = robots["r8"]
+    st = home_statics["r8"]
     chords = np.linalg.norm(
         robot.home_pose.transform(robot.attachments) - robot.exit_points, axis=1
     )

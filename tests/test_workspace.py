@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,44 +12,41 @@ from cdpr_fast import workspace as W
 from cdpr_fast.errors import STATUS_INFEASIBLE, InvalidInputError
 from cdpr_fast.robot import Robot
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-R8 = Robot.from_toml(EXAMPLES / "r8.toml")
-
 
 @pytest.fixture(scope="module")
-def r8_sweep() -> tuple[W.PoseGrid, W.SweepResult]:
-    g = W.grid(R8, x=(-1.6, 1.6, 9), y=(-1.0, 1.0, 5), z=(0.6, 1.8, 3))
+def r8_sweep(r8: Robot) -> tuple[W.PoseGrid, W.SweepResult]:
+    g = W.grid(r8, x=(-1.6, 1.6, 9), y=(-1.0, 1.0, 5), z=(0.6, 1.8, 3))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return g, W.sweep(R8, g, progress=False)
+        return g, W.sweep(r8, g, progress=False)
 
 
-def test_sweep_matches_the_single_pose_api(r8_sweep):
+def test_sweep_matches_the_single_pose_api(r8_sweep, r8):
     _, res = r8_sweep
     assert res.grid_shape == (9, 5, 3) and res.poses.shape == (135, 6)
     k = int(np.flatnonzero(res.success)[0])
-    st = S.inverse_statics(R8, res.poses[k])
+    st = S.inverse_statics(r8, res.poses[k])
     np.testing.assert_allclose(res.data["tensions"][k], st.tensions, rtol=1e-12)
-    sp = S.inverse_statics(R8, res.poses[k], model="spring")
+    sp = S.inverse_statics(r8, res.poses[k], model="spring")
     np.testing.assert_allclose(
         res.data["length_difference"][k],
         st.unstrained_lengths - sp.unstrained_lengths,
         rtol=1e-9,
         atol=1e-15,
     )
-    f = D.natural_frequencies(R8, st, n_modes=1).frequencies[0]
+    f = D.natural_frequencies(r8, st, n_modes=1).frequencies[0]
     assert res.data["first_frequency_dsm"][k] == pytest.approx(f, rel=1e-8)
-    kc = S.stiffness_matrix(R8, st)
+    kc = S.stiffness_matrix(r8, st)
     assert res.data["min_translational_stiffness"][k] == pytest.approx(
         np.linalg.eigvalsh(kc[:3, :3]).min(), rel=1e-10
     )
-    pe = S.pose_error(R8, res.poses[k], [0.1 * R8.platform.mass])
+    pe = S.pose_error(r8, res.poses[k], [0.1 * r8.platform.mass])
     assert res.data["pose_error_catenary"][k] == pytest.approx(
         np.linalg.norm(pe.position_error[0]), rel=1e-6
     )
 
 
-def test_infeasible_poses_are_marked_and_the_rest_kept(r8_sweep):
+def test_infeasible_poses_are_marked_and_the_rest_kept(r8_sweep, r8):
     _, res = r8_sweep
     assert res.success.any() and not res.success.all()
     bad = ~res.success
@@ -58,15 +54,15 @@ def test_infeasible_poses_are_marked_and_the_rest_kept(r8_sweep):
     assert np.isnan(res.data["first_frequency_dsm"][bad]).all()
     assert np.isfinite(res.data["first_frequency_dsm"][~bad]).all()
     assert all(res.messages[i] for i in np.flatnonzero(bad))
-    assert res.on_grid("tensions").shape == (9, 5, 3, R8.m)
+    assert res.on_grid("tensions").shape == (9, 5, 3, r8.m)
 
 
-def test_parallel_equals_sequential_bit_for_bit(r8_sweep):
+def test_parallel_equals_sequential_bit_for_bit(r8_sweep, r8):
     g, res = r8_sweep
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        seq = W.sweep(R8, g, progress=False, parallel=False)
-        three = W.sweep(R8, g, progress=False, threads=3, chunk=17)
+        seq = W.sweep(r8, g, progress=False, parallel=False)
+        three = W.sweep(r8, g, progress=False, threads=3, chunk=17)
     for other in (seq, three):
         np.testing.assert_array_equal(other.status, res.status)
         for key, v in res.data.items():
@@ -89,7 +85,7 @@ def test_npz_and_netcdf_round_trip(r8_sweep, tmp_path):
         np.testing.assert_array_equal(back.data[key], v)
 
 
-def test_dask_local_cluster_equals_local_run(r8_sweep):
+def test_dask_local_cluster_equals_local_run(r8_sweep, r8):
     distributed = pytest.importorskip("distributed")
     g, res = r8_sweep
     with warnings.catch_warnings():
@@ -104,21 +100,21 @@ def test_dask_local_cluster_equals_local_run(r8_sweep):
             ) as cluster,
             distributed.Client(cluster) as client,
         ):
-            remote = W.sweep(R8, g, client=client, chunk=40, progress=False)
+            remote = W.sweep(r8, g, client=client, chunk=40, progress=False)
     np.testing.assert_array_equal(remote.status, res.status)
     for key, v in res.data.items():
         np.testing.assert_array_equal(remote.data[key], v, err_msg=key)
 
 
-def test_bad_input():
+def test_bad_input(r8):
     with pytest.raises(InvalidInputError, match="quantities"):
-        W.sweep(R8, [[0, 0, 1, 0, 0, 0]], quantities=["magic"])
+        W.sweep(r8, [[0, 0, 1, 0, 0, 0]], quantities=["magic"])
     with pytest.raises(InvalidInputError, match="x"):
-        W.grid(R8, x=(0, 1, 0), y=0.0, z=1.0)
+        W.grid(r8, x=(0, 1, 0), y=0.0, z=1.0)
     with pytest.raises(InvalidInputError, match="load"):
-        W.sweep(R8, [[0, 0, 1, 0, 0, 0]], load=-1.0)
+        W.sweep(r8, [[0, 0, 1, 0, 0, 0]], load=-1.0)
     with pytest.raises(InvalidInputError, match="poses"):
-        W.sweep(R8, [[0, 0, 1]][0])
+        W.sweep(r8, [[0, 0, 1]][0])
     with pytest.warns(Warning):
-        res = W.sweep(R8, [[0, 0, 1, 0, 0, 0], [0, 0, np.nan, 0, 0, 0]], progress=False)
+        res = W.sweep(r8, [[0, 0, 1, 0, 0, 0], [0, 0, np.nan, 0, 0, 0]], progress=False)
     assert res.status.tolist()[0] == 0 and res.status[1] != 0
