@@ -14,8 +14,16 @@ statics
     Inverse and forward statics with sagging cables, Cartesian stiffness, pose error.
 dynamics
     Dynamic stiffness, natural frequencies (Wittrick–Williams), FRFs, mode shapes.
+workspace
+    Sweeps over many poses (grids, Dask), with per-pose status.
+analysis
+    What the command line prints and the report shows, computed once.
+plotting, report, cli
+    Figures, the HTML report and the ``cdpr-fast`` command line.
 errors
     Exception and warning classes, batch status codes.
+
+The layers and the data flow are described in ``docs/architecture.md``.
 """
 
 from __future__ import annotations
