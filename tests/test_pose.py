@@ -87,6 +87,8 @@ def test_equality_hash_pickle_copy() -> None:
         ({"rotation": [0.0, 0.0, float("inf")]}, "rotation", "finite"),
         ({"rotation": ["a", "b", "c"]}, "rotation", "real numbers"),
         ({"rotation": [True, False, True]}, "rotation", "real numbers"),
+        ({"position": [True, 0, 1]}, "position", "boolean"),  # an int array to numpy
+        ({"rotation": [0.0, 0.0, np.False_]}, "rotation", "boolean"),
         ({"position": [1j, 0.0, 0.0]}, "position", "real numbers"),
         ({"position": None}, "position", "real numbers"),
         ({"position": [[1.0], [2.0, 3.0]]}, "position", "real numbers"),

@@ -344,7 +344,8 @@ def robots(draw: st.DrawFn) -> Robot:
         )
     if kind == "rigid":
         a = np.array(draw(st.lists(finite, min_size=9, max_size=9))).reshape(3, 3) * 1e-3
-        inertia = a @ a.T
+        inertia = a @ a.T  # positive semidefinite; made definite (a rigid body's inertia is)
+        inertia += (1e-3 + 1e-6 * float(np.abs(inertia).max())) * np.eye(3)
         platform = Platform(
             kind="rigid", mass=draw(positive), center_of_mass=draw(vec3), inertia=inertia
         )
@@ -454,6 +455,8 @@ def test_platform_dataclass() -> None:
         ({"kind": "rigid", "mass": 1.0, "inertia": np.eye(2)}, "inertia: expected a 3×3"),
         ({"kind": "rigid", "mass": 1.0, "inertia": np.triu(np.ones((3, 3)))}, "not symmetric"),
         ({"kind": "rigid", "mass": 1.0, "inertia": np.diag([1.0, -1.0, 1.0])}, "semidefinite"),
+        ({"kind": "rigid", "mass": 1.0, "inertia": np.zeros((3, 3))}, "inertia: singular"),
+        ({"kind": "rigid", "mass": 1.0, "inertia": np.diag([1.0, 1.0, 0.0])}, "eigenvalue 0"),
         ({"kind": "point", "mass": 1.0, "inertia": np.eye(3)}, "inertia: not allowed"),
         ({"kind": "point", "mass": 1.0, "center_of_mass": [0, 0, 1]}, "center_of_mass: must be"),
     ],
@@ -626,6 +629,10 @@ BAD_FILES = [
     (
         _set(("platform", "inertia"), [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
         "platform.inertia: not positive semidefinite",
+    ),
+    (
+        _set(("platform", "inertia"), [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]),
+        "platform.inertia: singular (not positive definite): smallest eigenvalue 0",
     ),
     (_set(("cables", 3, "name"), "a"), "cables[3].name: duplicate cable name 'a' (also cables[0])"),
     # EA specifications

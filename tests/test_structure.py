@@ -438,11 +438,13 @@ def test_rust_core_modules_have_no_cycles() -> None:
 
 
 ITEM_LOOP = re.compile(
-    r"^\s*for\s+(?!\(\s*name\b)|\bwhile\b|\bloop\b|\bmap_indexed\b|\bpar_iter\b|"
+    r"^\s*for\s+(?!\(\s*name\b)|\bwhile\b(?!\s+let\s+Err\(mpsc::)|\bloop\b|\bmap_indexed\b|"
+    r"\bpar_iter\b|"
     r"\.iter\(\)\.map\(|\.into_iter\(\)|\.unzip\(\)|\.collect\b"
 )
 """A loop over items in the binding. Allowed: ``for (name, column) in [...]`` over field names,
-and in ``arrays.rs`` the checks over an input's (at most 3) dimensions."""
+the wait for a worker that polls for Ctrl-C (``while let Err(mpsc::...)``), and in
+``arrays.rs`` the checks over an input's (at most 3) dimensions."""
 
 PHYSICS_IN_BINDING = re.compile(
     r"\bsqrt\b|\bPI\b|\bcholesky\b|\btry_inverse\b|\b(?:sin|cos|tan|asinh|ln|exp)\(|"

@@ -83,6 +83,12 @@ def test_npz_and_netcdf_round_trip(r8_sweep, tmp_path):
     np.testing.assert_array_equal(back.status, res.status)
     for key, v in res.data.items():
         np.testing.assert_array_equal(back.data[key], v)
+    # Both formats keep the per-pose messages and integer statuses.
+    for path in (tmp_path / "r8.npz", tmp_path / "r8.nc"):
+        back = W.SweepResult.load_file(path)
+        assert back.messages == res.messages, path.suffix
+        assert back.status.dtype == np.int32 and back.poses.shape == res.poses.shape
+        assert back.on_grid("tensions").shape == res.on_grid("tensions").shape
 
 
 def test_dask_local_cluster_equals_local_run(r8_sweep, r8):
@@ -111,6 +117,10 @@ def test_bad_input(r8):
         W.sweep(r8, [[0, 0, 1, 0, 0, 0]], quantities=["magic"])
     with pytest.raises(InvalidInputError, match="x"):
         W.grid(r8, x=(0, 1, 0), y=0.0, z=1.0)
+    with pytest.raises(InvalidInputError, match=r"^x: .*max_poses"):
+        W.grid(r8, x=(0, 1, 10**9), y=0.0, z=1.0)  # refused before allocating
+    with pytest.raises(InvalidInputError, match=r"^y: .*finite"):
+        W.grid(r8, x=0.0, y=(0.0, np.nan, 3), z=1.0)
     with pytest.raises(InvalidInputError, match="load"):
         W.sweep(r8, [[0, 0, 1, 0, 0, 0]], load=-1.0)
     with pytest.raises(InvalidInputError, match="poses"):

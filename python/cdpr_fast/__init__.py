@@ -33,6 +33,7 @@ from ._core import __version__
 from .errors import (
     CdprError,
     CdprWarning,
+    ClusterError,
     ConvergenceError,
     ConvergenceWarning,
     DegenerateConfigurationError,
@@ -50,6 +51,7 @@ __all__ = [
     "Cable",
     "CdprError",
     "CdprWarning",
+    "ClusterError",
     "ConvergenceError",
     "ConvergenceWarning",
     "DegenerateConfigurationError",

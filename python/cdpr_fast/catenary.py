@@ -26,12 +26,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .errors import (
+    MAX_ITERATIONS,
     STATUS_INVALID_INPUT,
     STATUS_MESSAGES,
     STATUS_OK,
     ConvergenceWarning,
     InvalidInputError,
     InvalidInputWarning,
+    check_int,
+    check_threads,
 )
 
 __all__ = [
@@ -49,6 +52,9 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int32]
+
+MAX_PROFILE_POINTS = 10_000_000
+"""Default limit of :func:`profile` on the points of one call (160 MB of coordinates)."""
 
 
 def as_float_array(name: str, value: ArrayLike) -> FloatArray:
@@ -69,11 +75,11 @@ def as_float_array(name: str, value: ArrayLike) -> FloatArray:
     Raises
     ------
     InvalidInputError
-        If ``value`` is not numeric (strings, objects, complex numbers).
+        If ``value`` is not numeric (strings, objects, complex numbers, booleans).
     """
     try:
         arr = np.asarray(value)
-        if arr.dtype.kind == "c" or arr.dtype.kind not in "biuf":
+        if arr.dtype.kind not in "iuf":
             raise TypeError(f"dtype {arr.dtype}")
         return np.asarray(arr, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -108,6 +114,14 @@ def _broadcast(
     for k, v in vecs.items():
         out[k] = np.require(np.broadcast_to(v, (*shape, 3)).reshape(-1), np.float64, ["C", "A"])
     return shape, out
+
+
+def check_tolerance(name: str, value: float) -> float:
+    """A relative tolerance: a real number in ``[1e-16, 0.1]``, or an error naming ``name``."""
+    v = as_float_array(name, value)
+    if v.ndim != 0 or not (1e-16 <= float(v) <= 0.1):
+        raise InvalidInputError.of(name, f"expected a number in [1e-16, 0.1], got {value!r}")
+    return float(v)
 
 
 def report_failures(status: IntArray, what: str, *, stacklevel: int = 3) -> None:
@@ -231,6 +245,10 @@ def solve(
     ConvergenceError, SlackCableError, DegenerateConfigurationError
         Scalar call that cannot be solved. Batch calls report these per item in ``status``.
     """
+    max_iter = check_int("max_iter", max_iter, maximum=MAX_ITERATIONS)
+    threads = check_threads(threads)
+    rtol_position = check_tolerance("rtol_position", rtol_position)
+    rtol_force = check_tolerance("rtol_force", rtol_force)
     if _is_scalar(x, z, l0, weight, ea) and threads is None:
         names = ("x", "z", "l0", "weight", "ea")
         args = [
@@ -485,6 +503,7 @@ def profile(
     ea: ArrayLike,
     *,
     n: int = 51,
+    max_points: int = MAX_PROFILE_POINTS,
 ) -> FloatArray:
     """Points along cables with end forces ``(fx, fz)``, in the cable plane (for plots).
 
@@ -494,6 +513,9 @@ def profile(
         As in :func:`state`.
     n : int, optional
         Number of points, evenly spaced in unstrained arc length from A (first) to B (last).
+    max_points : int, optional
+        Most points in all (cables × ``n``), checked before anything is allocated (default
+        :data:`MAX_PROFILE_POINTS`).
 
     Returns
     -------
@@ -503,11 +525,18 @@ def profile(
     Raises
     ------
     InvalidInputError
-        Scalar call with a bad argument, or ``n < 2``.
+        Scalar call with a bad argument, ``n < 2``, or more than ``max_points`` points.
     """
-    if not isinstance(n, (int, np.integer)) or n < 2:
-        raise InvalidInputError.of("n", f"expected an integer >= 2, got {n!r}")
+    max_points = check_int("max_points", max_points)
+    n = check_int("n", n, minimum=2)
+    if n > max_points:
+        raise InvalidInputError.of("n", f"{n} points exceed max_points = {max_points}", float(n))
     shape, a = _broadcast({"fx": fx, "fz": fz, "l0": l0, "weight": weight, "ea": ea})
+    cables = int(np.prod(shape, dtype=np.int64))
+    if cables * n > max_points:
+        raise InvalidInputError.of(
+            "n", f"{cables} cables x {n} points exceed max_points = {max_points}", float(n)
+        )
     pts, status = _core.catenary_profile_batch(
         a["fx"], a["fz"], a["l0"], a["weight"], a["ea"], int(n)
     )

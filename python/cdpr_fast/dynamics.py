@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .catenary import as_float_array
-from .errors import ConvergenceError, InvalidInputError, ModelValidityWarning
+from .errors import ConvergenceError, InvalidInputError, ModelValidityWarning, check_int
 from .pose import skew
 from .robot import Robot
 from .statics import StaticsResult, check_statics, stiffness_matrix
@@ -48,6 +48,12 @@ FloatArray = NDArray[np.float64]
 Method = Literal["dsm", "fe", "spring", "spring-geometric", "sag-static"]
 METHODS = ("dsm", "fe", "spring", "spring-geometric", "sag-static")
 DEFAULT_ELEMENTS = 50
+MAX_MODES = 10_000
+"""Default limit on the modes one :func:`natural_frequencies` call returns (``max_modes=``)."""
+MAX_ELEMENTS = 10_000
+"""Default limit on the FE elements per cable (``max_elements=``)."""
+MAX_FREQUENCIES = 1_000_000
+"""Default limit on the frequencies of one FRF or DSM call (``max_frequencies=``)."""
 AXIAL_WARNING_RATIO = 0.2  # warn when ω reaches 20 % of a cable's first axial frequency
 
 
@@ -58,7 +64,13 @@ def _check_statics(robot: Robot, statics: StaticsResult, *, catenary: bool = Tru
     check_statics(robot, statics, catenary=catenary)
 
 
-def dsm_core(robot: Robot, statics: StaticsResult, *, elements: int | None = None) -> Any:
+def dsm_core(
+    robot: Robot,
+    statics: StaticsResult,
+    *,
+    elements: int | None = None,
+    max_elements: int = MAX_ELEMENTS,
+) -> Any:
     """The Rust DSM model of a catenary statics solution, built once and cached on it.
 
     Parameters
@@ -68,14 +80,16 @@ def dsm_core(robot: Robot, statics: StaticsResult, *, elements: int | None = Non
         Catenary statics solution of ``robot``.
     elements : int, optional
         Also build lumped-mass FE chains of this many elements per cable.
+    max_elements : int, optional
+        Most elements per cable (default :data:`MAX_ELEMENTS`).
 
     Returns
     -------
     cdpr_fast._core.DsmCore
     """
     _check_statics(robot, statics)
-    if elements is not None and (not isinstance(elements, (int, np.integer)) or elements < 1):
-        raise _invalid("elements", f"expected a positive integer, got {elements!r}")
+    if elements is not None:
+        elements = check_int("elements", elements, maximum=max_elements)
     cache: dict[int | None, Any] = statics.__dict__.setdefault("_dsm_cache", {})
     key = None if elements is None else int(elements)
     if key not in cache:
@@ -101,11 +115,15 @@ def mass_matrix(robot: Robot, statics: StaticsResult) -> FloatArray:
     return np.asarray(statics.core.mass_matrix())
 
 
-def _omegas(name: str, values: ArrayLike, *, hz: bool) -> FloatArray:
+def _omegas(
+    name: str, values: ArrayLike, *, hz: bool, max_frequencies: int = MAX_FREQUENCIES
+) -> FloatArray:
     arr = as_float_array(name, values)
     flat = arr.reshape(-1)
     if flat.size == 0:
         raise _invalid(name, "empty: give at least one frequency")
+    if flat.size > check_int("max_frequencies", max_frequencies):
+        raise _invalid(name, f"{flat.size} frequencies exceed max_frequencies = {max_frequencies}")
     bad = ~(np.isfinite(flat) & (flat >= 0))
     if bad.any():
         raise _invalid(name, f"frequencies must be finite and >= 0, got {flat[bad][0]}")
@@ -130,6 +148,7 @@ def dynamic_stiffness(
     damping: float = 0.0,
     viscous: float = 0.0,
     damp_tension: bool = True,
+    max_frequencies: int = MAX_FREQUENCIES,
 ) -> NDArray[np.complex128]:
     """Robot dynamic stiffness matrix ``K_R(ω)`` at circular frequencies ``omega``.
 
@@ -147,13 +166,16 @@ def dynamic_stiffness(
         Viscous damping per unit cable length [N s/m²].
     damp_tension : bool, optional
         Apply the loss factor to the tension too (damps the transverse cable modes).
+    max_frequencies : int, optional
+        Most frequencies of one call (default :data:`MAX_FREQUENCIES`), checked before
+        anything is allocated.
 
     Returns
     -------
     numpy.ndarray of complex, shape (n, dof, dof)
         ``K_R`` [N/m, N, N m/rad]; real and symmetric when undamped.
     """
-    w = _omegas("omega", omega, hz=False)
+    w = _omegas("omega", omega, hz=False, max_frequencies=max_frequencies)
     eta, c = _damping(damping, viscous)
     core = dsm_core(robot, statics)
     out = core.damped(w, loss_factor=eta, damp_tension=damp_tension, viscous=c)
@@ -168,6 +190,7 @@ def log_determinant(
     damping: float = 0.0,
     viscous: float = 0.0,
     damp_tension: bool = True,
+    max_frequencies: int = MAX_FREQUENCIES,
 ) -> tuple[FloatArray, FloatArray]:
     """``(log |det K_R(ω)|, arg det K_R(ω))``, like :func:`numpy.linalg.slogdet` (no overflow).
 
@@ -176,7 +199,7 @@ def log_determinant(
 
     Parameters
     ----------
-    robot, statics, omega, damping, viscous, damp_tension
+    robot, statics, omega, damping, viscous, damp_tension, max_frequencies
         As in :func:`dynamic_stiffness`.
 
     Returns
@@ -184,7 +207,7 @@ def log_determinant(
     logabs, phase : numpy.ndarray, shape (n,)
         Natural log of the modulus, and the phase in (−π, π] [rad].
     """
-    w = _omegas("omega", omega, hz=False)
+    w = _omegas("omega", omega, hz=False, max_frequencies=max_frequencies)
     eta, c = _damping(damping, viscous)
     core = dsm_core(robot, statics)
     logabs, phase = core.slogdet(w, loss_factor=eta, damp_tension=damp_tension, viscous=c)
@@ -221,6 +244,7 @@ def frequency_response(
     damping: float = 0.01,
     viscous: float = 0.0,
     damp_tension: bool = True,
+    max_frequencies: int = MAX_FREQUENCIES,
 ) -> FrequencyResponse:
     """Receptance and accelerance of the platform, ``H(ω) = K_R(ω)⁻¹``, with cable damping.
 
@@ -233,14 +257,14 @@ def frequency_response(
         Catenary statics solution.
     frequencies : array_like, shape (n,)
         [Hz], ``>= 0``.
-    damping, viscous, damp_tension
+    damping, viscous, damp_tension, max_frequencies
         As in :func:`dynamic_stiffness`; the default loss factor 0.01 keeps the peaks finite.
 
     Returns
     -------
     FrequencyResponse
     """
-    w = _omegas("frequencies", frequencies, hz=True)
+    w = _omegas("frequencies", frequencies, hz=True, max_frequencies=max_frequencies)
     eta, c = _damping(damping, viscous)
     core = dsm_core(robot, statics)
     h = core.damped(w, loss_factor=eta, damp_tension=damp_tension, viscous=c, inverse=True)
@@ -305,9 +329,9 @@ def _warn_axial(core: Any, omega_max: float) -> None:
     ratio = omega_max / float(np.min(wax))
     if ratio > AXIAL_WARNING_RATIO:
         warnings.warn(
-            f"the band reaches {100 * ratio:.0f} % of a cable's first axial frequency "
+            f"the band reaches {100 * ratio:.4g} % of a cable's first axial frequency "
             f"({float(np.min(wax)) / (2 * np.pi):.4g} Hz): the DSM neglects axial inertia, "
-            f"error ~ (ω/ω_ax)² = {ratio**2:.1%}",
+            f"error ~ (ω/ω_ax)² = {100 * ratio * ratio:.4g} %",
             ModelValidityWarning,
             stacklevel=3,
         )
@@ -415,6 +439,7 @@ def natural_frequencies(
     fmax: float | None = None,
     rtol: float = 1e-10,
     elements: int | None = None,
+    max_modes: int = MAX_MODES,
 ) -> Modes:
     """Natural frequencies of the platform and its cables, with mode shapes and labels.
 
@@ -436,7 +461,11 @@ def natural_frequencies(
     rtol : float, optional
         Relative tolerance of each frequency (bisection width).
     elements : int, optional
-        Elements per cable for ``"fe"`` (default 50: first cable modes to ~1e-3).
+        Elements per cable for ``"fe"`` (default 50: first cable modes to ~1e-3; at most
+        :data:`MAX_ELEMENTS`).
+    max_modes : int, optional
+        Most modes one call returns (default :data:`MAX_MODES`): an ``n_modes`` above it, or an
+        ``fmax`` with more modes below it, is an error before any search.
 
     Returns
     -------
@@ -451,8 +480,9 @@ def natural_frequencies(
     """
     if method not in METHODS:
         raise _invalid("method", f"expected one of {', '.join(map(repr, METHODS))}, got {method!r}")
-    if n_modes is not None and (not isinstance(n_modes, (int, np.integer)) or n_modes < 1):
-        raise _invalid("n_modes", f"expected a positive integer, got {n_modes!r}")
+    max_modes = check_int("max_modes", max_modes)
+    if n_modes is not None:
+        n_modes = check_int("n_modes", n_modes, maximum=max_modes)
     if fmax is not None:
         fm = float(as_float_array("fmax", fmax))
         if not (np.isfinite(fm) and fm > 0):
@@ -480,13 +510,22 @@ def natural_frequencies(
             f"the equilibrium is unstable: {c0} negative eigenvalue(s) of the static stiffness"
         )
     # Top of the band.
+    massless = not np.any(robot.linear_density > 0)
     if fmax is not None:
         w_top = 2 * np.pi * fmax
         n_top = int(count(np.array([w_top]))[0])
+        if n_modes is None and n_top > max_modes:
+            raise _invalid(
+                "fmax",
+                f"{n_top} natural frequencies lie below {fmax:.6g} Hz, more than max_modes = "
+                f"{max_modes}: lower fmax, give n_modes, or raise max_modes",
+                fmax,
+            )
         n = n_top if n_modes is None else min(n_modes, n_top)
     else:
         assert n_modes is not None
-        n = n_modes
+        # Massless cables have no modes of their own: the robot has exactly dof of them.
+        n = min(n_modes, robot.dof) if massless else n_modes
         k = stiffness_matrix(robot, statics, model="spring-geometric")
         lam = scipy.linalg.eigvalsh(0.5 * (k + k.T), mass_matrix(robot, statics))
         w_top = float(np.sqrt(max(lam.max(), 1e-12)))

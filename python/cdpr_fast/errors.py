@@ -76,6 +76,10 @@ class DegenerateConfigurationError(CdprError, RuntimeError):
     """A configuration the model cannot represent (e.g. a vertical cable folded on itself)."""
 
 
+class ClusterError(CdprError, RuntimeError):
+    """A Dask cluster could not finish a distributed computation (e.g. every worker lost)."""
+
+
 class CdprWarning(UserWarning):
     """Base class of cdpr_fast warnings."""
 
@@ -92,6 +96,39 @@ class InvalidInputWarning(CdprWarning):
     """Some items of a batch had invalid inputs; their outputs are NaN."""
 
 
+MAX_THREADS = 256
+"""Most worker threads a call may ask for (``threads=``)."""
+
+MAX_ITERATIONS = 10_000
+"""Most iterations an iterative solve may be given (``max_iter=``)."""
+
+
+def check_int(name: str, value: object, *, minimum: int = 1, maximum: int | None = None) -> int:
+    """``value`` as an int within ``[minimum, maximum]``, or an error naming ``name``.
+
+    Booleans and floats are refused (``True`` is not a count, ``2.0`` may be a typo).
+
+    Raises
+    ------
+    InvalidInputError
+        Naming ``name`` and the value.
+    """
+    import numpy as np
+
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise InvalidInputError.of(name, f"expected an integer, got {value!r}")
+    v = int(value)
+    if v < minimum or (maximum is not None and v > maximum):
+        bound = f">= {minimum}" if maximum is None else f"in [{minimum}, {maximum}]"
+        raise InvalidInputError.of(name, f"expected an integer {bound}, got {v}", float(v))
+    return v
+
+
+def check_threads(threads: object) -> int | None:
+    """``threads=`` of a batch call: None (one per core) or ``1 <= threads <= MAX_THREADS``."""
+    return None if threads is None else check_int("threads", threads, maximum=MAX_THREADS)
+
+
 #: Status codes of batch outputs (``status`` arrays), as produced by the Rust core.
 STATUS_OK = 0
 STATUS_INVALID_INPUT = 1
@@ -99,6 +136,7 @@ STATUS_NOT_CONVERGED = 2
 STATUS_SLACK = 3
 STATUS_INFEASIBLE = 4
 STATUS_DEGENERATE = 5
+STATUS_INTERRUPTED = 6
 
 STATUS_MESSAGES: dict[int, str] = {
     STATUS_OK: "ok",
@@ -107,11 +145,13 @@ STATUS_MESSAGES: dict[int, str] = {
     STATUS_SLACK: "slack cable",
     STATUS_INFEASIBLE: "infeasible",
     STATUS_DEGENERATE: "degenerate configuration",
+    STATUS_INTERRUPTED: "interrupted",
 }
 
 __all__ = [
     "STATUS_DEGENERATE",
     "STATUS_INFEASIBLE",
+    "STATUS_INTERRUPTED",
     "STATUS_INVALID_INPUT",
     "STATUS_MESSAGES",
     "STATUS_NOT_CONVERGED",

@@ -42,19 +42,43 @@ ORTHONORMAL_TOL = 1e-9
 _input_error = InvalidInputError.of
 
 
-def _real_array(name: str, value: object, shape: tuple[int, ...]) -> FloatArray:
-    """Return ``value`` as a new read-only, finite float64 array of ``shape``.
+def _bool_entry(value: object, depth: int = 0) -> object | None:
+    """A boolean found in ``value`` (a scalar or nested lists and tuples), else None.
 
-    Booleans, strings, complex numbers and objects are rejected; ``-0.0`` becomes ``0.0`` so
-    that equal poses hash equally.
+    ``numpy.asarray([True, 0, 1])`` is an *integer* array: a boolean mixed with numbers is only
+    seen in the Python sequence it came from. (A boolean numpy array has dtype kind ``"b"``.)
     """
+    if isinstance(value, (bool, np.bool_)):
+        return value
+    if isinstance(value, np.ndarray):
+        return value.reshape(-1)[0] if value.dtype.kind == "b" and value.size else None
+    if isinstance(value, (list, tuple)) and depth < 3:
+        for item in value:
+            found = _bool_entry(item, depth + 1)
+            if found is not None:
+                return found
+    return None
+
+
+def _real_array(name: str, value: object, shape: tuple[int, ...] | None) -> FloatArray:
+    """Return ``value`` as a new read-only, finite float64 array of ``shape`` (None: any).
+
+    Booleans (also mixed with numbers in a list), strings, complex numbers and objects are
+    rejected; ``-0.0`` becomes ``0.0`` so that equal poses hash equally.
+    """
+    expected = "real numbers" if shape is None else f"real numbers of shape {shape}"
     try:
         arr = np.asarray(value)
     except (TypeError, ValueError) as exc:  # ragged nested sequences
-        raise _input_error(name, f"expected real numbers of shape {shape}, got {value!r}") from exc
+        raise _input_error(name, f"expected {expected}, got {value!r}") from exc
     if arr.dtype.kind not in "iuf":
-        raise _input_error(name, f"expected real numbers of shape {shape}, got {value!r}")
-    if arr.shape != shape:
+        raise _input_error(name, f"expected {expected}, got {value!r}")
+    flag = _bool_entry(value)
+    if flag is not None:
+        raise _input_error(
+            name, f"expected {expected}, got the boolean {flag!r} in {value!r} (not a number)"
+        )
+    if shape is not None and arr.shape != shape:
         raise _input_error(name, f"expected shape {shape}, got {arr.shape}")
     out = np.array(arr, dtype=np.float64) + 0.0
     bad = ~np.isfinite(out)
@@ -76,9 +100,20 @@ def skew(v: ArrayLike) -> FloatArray:
     Returns
     -------
     numpy.ndarray, shape (3, 3) or (..., 3, 3)
-        Skew-symmetric matrix of each vector.
+        Skew-symmetric matrix of each vector (NaN entries stay NaN).
+
+    Raises
+    ------
+    InvalidInputError
+        If ``v`` is not real numbers (booleans, strings, complex) or its last axis is not 3.
     """
-    a = np.asarray(v, dtype=np.float64)
+    try:
+        raw = np.asarray(v)
+    except (TypeError, ValueError) as exc:  # ragged nested sequences
+        raise _input_error("v", f"expected real numbers, got {v!r}") from exc
+    if raw.dtype.kind not in "iuf" or _bool_entry(v) is not None:
+        raise _input_error("v", f"expected real numbers, got {v!r}")
+    a = np.asarray(raw, dtype=np.float64)
     if a.shape[-1:] != (3,):
         raise _input_error("v", f"expected shape (3,) or (..., 3), got {a.shape}")
     x, y, z = a[..., 0], a[..., 1], a[..., 2]
@@ -190,6 +225,7 @@ class Pose:
     ------
     InvalidInputError
         If a field is not 3 finite real numbers (the message and ``field`` attribute name it).
+        Booleans are not numbers, also inside a list (``[True, 0, 1]``).
 
     Notes
     -----
@@ -345,10 +381,9 @@ class Pose:
         InvalidInputError
             If ``points`` is not finite real numbers with a last axis of length 3.
         """
-        b = np.asarray(points)
+        b = _real_array("points", points, None)
         if b.ndim not in (1, 2) or b.shape[-1] != 3:
             raise _input_error("points", f"expected shape (3,) or (n, 3), got {b.shape}")
-        b = _real_array("points", b, b.shape)
         return self.position + b @ self.matrix.T
 
     # -- increments and errors --------------------------------------------------------------

@@ -29,10 +29,12 @@ Robot files are TOML (read with :meth:`Robot.from_toml`, written with :meth:`Rob
     exit_point = [-2.0, -1.8, 3.0]      # m, world frame
     attachment = [-0.15, -0.15, 0.15]   # m, platform frame (omit for a point platform)
 
-Unknown keys are errors. Every error is an :class:`~cdpr_fast.errors.InvalidConfigError` whose
-message names the file, the table and the field, e.g.
-``r8.toml: cables[3].exit_point: expected 3 numbers, got [1.0, 2.0]`` (cable indices start at 0,
-in file order).
+Unknown keys are errors. Every error in a description is an
+:class:`~cdpr_fast.errors.InvalidConfigError` whose message names the file, the table and the
+field, e.g. ``r8.toml: cables[3].exit_point: expected 3 numbers, got [1.0, 2.0]`` (cable indices
+start at 0, in file order). Booleans are not numbers (``mass = true`` is refused). An argument
+of the wrong kind (a path that is not a ``str`` or ``os.PathLike``, TOML text that is neither
+``str`` nor UTF-8 ``bytes``) is an :class:`~cdpr_fast.errors.InvalidInputError` naming it.
 """
 
 from __future__ import annotations
@@ -41,13 +43,14 @@ import dataclasses
 import difflib
 import math
 import os
+import secrets
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from contextvars import ContextVar
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Literal, TypeVar
+from typing import Any, BinaryIO, Literal, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -67,7 +70,11 @@ DEFAULT_TENSION_MIN = 1.0
 """Default lower tension bound of a cable [N]."""
 
 SYMMETRY_RTOL = 1e-9
-"""Relative tolerance on ``max|I − Iᵀ|`` (and on negative eigenvalues) of a platform inertia."""
+"""Relative tolerance of the checks of a platform inertia ``I``, relative to ``max|I|``.
+
+``max|I − Iᵀ|`` must not exceed it (then ``I`` is symmetrised) and the smallest eigenvalue must
+exceed it: a rigid platform's inertia is symmetric positive definite.
+"""
 
 
 # ---------------------------------------------------------------------------------------------
@@ -377,10 +384,20 @@ def _check_platform(
         )
     sym = _readonly((0.5 * (inertia_matrix + inertia_matrix.T)).tolist())
     eig = np.linalg.eigvalsh(sym)
-    if eig[0] < -SYMMETRY_RTOL * scale:
+    smallest = float(eig[0]) + 0.0
+    if smallest < -SYMMETRY_RTOL * scale:
         raise _FieldProblem(
             "inertia",
-            f"not positive semidefinite: eigenvalues {eig.tolist()}, got {sym.tolist()}",
+            f"not positive semidefinite: smallest eigenvalue {smallest:.6g} < 0 "
+            f"(eigenvalues {eig.tolist()}), got {sym.tolist()}",
+        )
+    if not smallest > SYMMETRY_RTOL * scale:
+        raise _FieldProblem(
+            "inertia",
+            f"singular (not positive definite): smallest eigenvalue {smallest:.6g} "
+            f"<= {SYMMETRY_RTOL:g} × max|I| (eigenvalues {eig.tolist()}), got {sym.tolist()}; a "
+            "rigid platform needs every principal moment of inertia > 0 (for a body without "
+            'rotational inertia use kind = "point")',
         )
     return "rigid", m, com, sym
 
@@ -400,13 +417,17 @@ class Platform(_Record):
         Centre of mass ``c_p``, platform frame [m] (rigid only). Default zeros.
     inertia : array_like, shape (3, 3)
         Inertia tensor about the centre of mass, platform frame axes [kg m²]; symmetric (to a
-        relative 1e-9, then symmetrised) and positive semidefinite. Required for a rigid
-        platform, must be omitted (None) for a point platform.
+        relative 1e-9, then symmetrised) and positive definite (smallest eigenvalue > 1e-9 ×
+        ``max|I|``: a zero or singular inertia is rejected, as the dynamics need the inverse of
+        the platform mass matrix). Required for a rigid platform, must be omitted (None) for a
+        point platform (a point mass has no rotational inertia).
 
     Raises
     ------
     InvalidConfigError
-        If a field has the wrong type or shape, is not finite or is non-physical.
+        If a field has the wrong type or shape, is not finite or is non-physical (e.g. an
+        inertia that is not symmetric positive definite: the message gives its smallest
+        eigenvalue). Booleans are not numbers.
     """
 
     kind: PlatformKind
@@ -678,7 +699,8 @@ class Robot(_Record):
         Parameters
         ----------
         path : str or os.PathLike
-            Path of the file; it is named in every error message.
+            Path of the file; it is named in every error message. (TOML text is read by
+            :meth:`from_toml_string`.)
 
         Returns
         -------
@@ -686,32 +708,35 @@ class Robot(_Record):
 
         Raises
         ------
+        InvalidInputError
+            If ``path`` is not a path (a ``str`` or ``os.PathLike``; ``field`` is ``"path"``).
         InvalidConfigError
-            If the file cannot be read, is not UTF-8 or valid TOML, or describes an invalid
-            robot. The message names the file, the table and the field.
+            If the file does not exist or cannot be read, is not UTF-8 or valid TOML, or
+            describes an invalid robot. The message names the file, the table and the field.
         """
-        source = os.fsdecode(path)
+        source = _path_argument("path", path, "Robot.from_toml_string")
         try:
             raw = Path(source).read_bytes()
         except FileNotFoundError:
-            raise InvalidConfigError(f"{source}: robot file not found") from None
+            hint = "; to parse TOML text, use Robot.from_toml_string" if "=" in source else ""
+            raise InvalidConfigError(
+                f"{source}: robot file not found (path: expected an existing robot file, "
+                f"looked for {Path(source).absolute()}{hint})"
+            ) from None
         except OSError as exc:
             reason = exc.strerror or str(exc)
             raise InvalidConfigError(f"{source}: cannot read robot file ({reason})") from None
-        try:
-            text = raw.decode("utf-8")
-        except UnicodeDecodeError as exc:
-            raise InvalidConfigError(f"{source}: not UTF-8 text ({exc})") from None
-        return cls.from_toml_string(text, source=source)
+        return cls.from_toml_string(raw, source=source)
 
     @classmethod
-    def from_toml_string(cls, text: str, *, source: str = "<string>") -> Robot:
+    def from_toml_string(cls, text: str | bytes, *, source: str = "<string>") -> Robot:
         """Parse a robot description from TOML text.
 
         Parameters
         ----------
-        text : str
-            TOML document.
+        text : str or bytes
+            TOML document. ``bytes`` (and ``bytearray``) are decoded as UTF-8, the encoding
+            TOML prescribes (e.g. the content of a robot file read in binary mode).
         source : str, optional
             Name used in error messages (e.g. a file name).
 
@@ -721,9 +746,27 @@ class Robot(_Record):
 
         Raises
         ------
+        InvalidInputError
+            If ``text`` is neither ``str`` nor ``bytes`` (``field`` is ``"text"``), or
+            ``source`` is not a ``str``.
         InvalidConfigError
-            If the text is not valid TOML or describes an invalid robot.
+            If the bytes are not UTF-8, the text is not valid TOML or it describes an invalid
+            robot.
         """
+        if not isinstance(source, str):
+            raise InvalidInputError.of(
+                "source", f"expected a str (a name for messages), got {_type_name(source)}"
+            )
+        if isinstance(text, (bytes, bytearray)):
+            try:
+                text = bytes(text).decode("utf-8")
+            except UnicodeDecodeError as exc:
+                raise InvalidConfigError(f"{source}: not UTF-8 text ({exc})") from None
+        elif not isinstance(text, str):
+            hint = " (to read a file, use Robot.from_toml)" if isinstance(text, os.PathLike) else ""
+            raise InvalidInputError.of(
+                "text", f"expected TOML text (str, or UTF-8 bytes), got {_type_name(text)}{hint}"
+            )
         tomllib = _tomllib()
         try:
             data = tomllib.loads(text)
@@ -815,12 +858,107 @@ class Robot(_Record):
         ----------
         path : str or os.PathLike
             Destination; overwritten if it exists. ``Robot.from_toml(path)`` returns a robot
-            equal to this one.
+            equal to this one. The file is written whole or not at all (through a temporary
+            file in the same directory, then renamed).
+
+        Raises
+        ------
+        InvalidInputError
+            If ``path`` is not a path, its directory does not exist or the file cannot be
+            written (``field`` is ``"path"``).
         """
-        Path(os.fsdecode(path)).write_text(self.to_toml_string(), encoding="utf-8", newline="\n")
+        target = Path(_path_argument("path", path, "Robot.to_toml_string"))
+        payload = self.to_toml_string().encode("utf-8")
+
+        def write(f: BinaryIO) -> None:
+            f.write(payload)
+
+        _write_whole(target, write)
 
 
 _SHAREABLE = ("axial_stiffness", "linear_density", "tension_min", "tension_max")
+
+
+def _type_name(value: object) -> str:
+    return type(value).__name__
+
+
+def _path_argument(name: str, value: object, text_api: str | None = None) -> str:
+    """The file path ``value`` as a ``str``, or an InvalidInputError naming ``name``.
+
+    ``text_api`` names the function that takes the content instead (for the hint of an error on
+    text or bytes given as a path).
+    """
+    hint = f"for TOML text use {text_api}; " if text_api else ""
+    if isinstance(value, (bytes, bytearray)):
+        raise InvalidInputError.of(
+            name,
+            f"expected a file path (str or os.PathLike), got {_type_name(value)} ({hint}decode "
+            "a bytes path with os.fsdecode)",
+        )
+    if not isinstance(value, (str, os.PathLike)):
+        raise InvalidInputError.of(
+            name, f"expected a file path (str or os.PathLike), got {_type_name(value)}"
+        )
+    source = os.fspath(value)
+    if not isinstance(source, str):  # a PathLike returning bytes
+        source = os.fsdecode(source)
+    if "\n" in source:
+        shown = f"text of {source.count(chr(10)) + 1} lines {_show(source)}"
+        raise InvalidInputError.of(
+            name, f"expected a file path, got {shown}" + (f" ({hint[:-2]})" if hint else "")
+        )
+    if not source or "\0" in source:
+        raise InvalidInputError.of(name, f"expected a file path, got {_show(source)}")
+    return source
+
+
+def _write_whole(
+    target: Path, write: Callable[[BinaryIO], None], *, overwrite: bool = True
+) -> None:
+    """Write a file whole or not at all: into a temporary sibling, then renamed onto ``target``.
+
+    ``write(f)`` writes the content to the binary file ``f``. With ``overwrite=False`` an
+    existing ``target`` is refused, also one created while writing (the rename is then a hard
+    link, which fails if the name exists, where the file system supports it). Errors are
+    InvalidInputError naming ``path``; the temporary file never remains.
+    """
+    directory = target.parent
+    if not directory.is_dir():
+        raise InvalidInputError.of("path", f"{target}: directory {str(directory)!r} does not exist")
+    if not overwrite and os.path.lexists(target):
+        raise _exists_error(target)
+    tmp = directory / f".{target.name}.{secrets.token_hex(6)}.tmp"
+    try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o666)
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            if not f.closed:  # a writer may close the file it was given
+                f.flush()
+                os.fsync(f.fileno())
+        if overwrite:
+            os.replace(tmp, target)
+        else:
+            try:
+                os.link(tmp, target)
+            except FileExistsError:
+                raise _exists_error(target) from None
+            except OSError:  # no hard links here: check, then rename
+                if os.path.lexists(target):
+                    raise _exists_error(target) from None
+                os.replace(tmp, target)
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise InvalidInputError.of("path", f"{target}: cannot write the file ({reason})") from None
+    finally:
+        with suppress(OSError):
+            tmp.unlink(missing_ok=True)
+
+
+def _exists_error(target: Path) -> InvalidInputError:
+    return InvalidInputError.of(
+        "path", f"{target}: the file exists (pass overwrite=True to replace it)"
+    )
 
 
 def _tomllib() -> Any:

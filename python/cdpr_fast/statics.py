@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .catenary import as_float_array, report_failures
-from .errors import STATUS_OK, InvalidInputError
+from .errors import STATUS_OK, InvalidInputError, check_threads
 from .pose import Pose
 from .robot import Robot
 
@@ -364,7 +364,10 @@ def _single(
 
 
 def _mass(value: float) -> float:
-    v = float(as_float_array("added_mass", value))
+    arr = as_float_array("added_mass", value)
+    if arr.ndim != 0:
+        raise _invalid("added_mass", f"expected one mass [kg], got shape {arr.shape}")
+    v = float(arr)
     if not (np.isfinite(v) and v >= 0):
         raise _invalid("added_mass", f"must be finite and >= 0 kg, got {v}")
     return v
@@ -462,7 +465,9 @@ def inverse_statics_batch(
     n = p.shape[0]
     w = np.ascontiguousarray(np.broadcast_to(_wrench_array(robot, wrench), (n, 6)))
     am = np.full(n, _mass(added_mass))
-    out = _core.inverse_statics(core, p, w, am, model=model, parallel=parallel, threads=threads)
+    out = _core.inverse_statics(
+        core, p, w, am, model=model, parallel=parallel, threads=check_threads(threads)
+    )
     b = _batch(out, model)
     report_failures(b.status, "inverse_statics_batch")
     return b
@@ -614,7 +619,7 @@ def _forward_batch(
         _initial(robot, initial_pose),
         model=model,
         parallel=parallel,
-        threads=threads,
+        threads=check_threads(threads),
     )
     return _batch(out, model)
 
@@ -713,8 +718,12 @@ class PoseErrorResult:
 
 
 def _parse_loads(robot: Robot, loads: Sequence[float | ArrayLike]) -> tuple[FloatArray, FloatArray]:
-    if np.ndim(cast(ArrayLike, loads)) == 0:
-        raise _invalid("loads", "expected a sequence of added masses [kg] or wrenches")
+    if isinstance(loads, np.ndarray):
+        loads = list(loads) if loads.ndim else []
+    if isinstance(loads, (str, bytes)) or not isinstance(loads, Sequence) or len(loads) == 0:
+        raise _invalid(
+            "loads", f"expected a non-empty sequence of masses [kg] or wrenches, got {loads!r}"
+        )
     parsed = [load_of(robot, load, f"loads[{i}]") for i, load in enumerate(loads)]
     masses = [m for m, _ in parsed]
     wrenches = [w for _, w in parsed]

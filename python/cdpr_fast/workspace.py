@@ -17,20 +17,31 @@ batched counts of the chunk's DSMs (kept on the Rust side by the sweep), vectori
 
 from __future__ import annotations
 
+import math
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from .catenary import as_float_array, report_failures
+from .catenary import report_failures
 from .dynamics import wittrick_williams_bisect
-from .errors import STATUS_DEGENERATE, STATUS_NOT_CONVERGED, STATUS_OK, InvalidInputError
-from .pose import Pose
-from .robot import Robot
+from .errors import (
+    STATUS_DEGENERATE,
+    STATUS_NOT_CONVERGED,
+    STATUS_OK,
+    CdprError,
+    ClusterError,
+    InvalidInputError,
+    check_int,
+    check_threads,
+)
+from .pose import Pose, _real_array
+from .robot import Robot, _path_argument, _write_whole
 from .statics import core_robot, load_of, poses_array
 
 __all__ = ["PoseGrid", "SweepResult", "grid", "sweep"]
@@ -66,22 +77,67 @@ class PoseGrid(np.ndarray):
         self.axes = getattr(obj, "axes", {})
 
 
-def _axis(name: str, spec: float | tuple[float, float, int]) -> FloatArray:
-    if np.ndim(spec) == 0:
-        v = float(as_float_array(name, spec))
-        if not np.isfinite(v):
-            raise _invalid(name, f"must be finite, got {spec!r}")
-        return np.array([v])
+MAX_POSES = 10_000_000
+"""Default limit on the number of poses :func:`grid` makes (its ``max_poses=`` raises it).
+
+``10⁷`` poses take 480 MB as ``(N, 6)`` float64, before any result of :func:`sweep`.
+"""
+MAX_COORDINATE = 1e6
+"""Largest ``|value|`` [m] of a grid coordinate (1000 km, beyond any cable robot)."""
+
+
+def _shown(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _coordinate(name: str, value: object, what: str) -> float:
+    """A finite grid coordinate [m] (``what`` says which, e.g. "the lower bound")."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)):
+        raise _invalid(name, f"{what} must be a number, got {value!r} (a boolean)")
+    if not isinstance(value, (int, float, np.integer, np.floating)):
+        raise _invalid(name, f"{what} must be a real number, got {_shown(value)}")
+    try:
+        v = float(value)
+    except OverflowError:
+        v = math.inf if value > 0 else -math.inf
+        raise _invalid(
+            name, f"{what} {_shown(value)} m is beyond ±{MAX_COORDINATE:g} m", v
+        ) from None
+    if not np.isfinite(v):
+        raise _invalid(name, f"{what} must be finite, got {v!r}", v)
+    if abs(v) > MAX_COORDINATE:
+        raise _invalid(name, f"{what} {v!r} m is beyond ±{MAX_COORDINATE:g} m (MAX_COORDINATE)", v)
+    return v + 0.0
+
+
+def _axis_spec(name: str, spec: object, max_poses: int) -> tuple[float, float, int]:
+    """Check one axis of :func:`grid`, allocating nothing: ``(lo, hi, n)``."""
+    if np.ndim(spec) == 0:  # type: ignore[arg-type]
+        v = _coordinate(name, spec, "the value")
+        return v, v, 1
+    lo: object
+    hi: object
+    n: object
     try:
         lo, hi, n = spec  # type: ignore[misc]
     except (TypeError, ValueError):
         raise _invalid(name, f"expected a value or (lo, hi, n), got {spec!r}") from None
-    if not (isinstance(n, (int, np.integer)) and n >= 1):
-        raise _invalid(name, f"the number of points must be a positive integer, got {n!r}")
-    lo_f, hi_f = float(lo), float(hi)
-    if not (np.isfinite(lo_f) and np.isfinite(hi_f)):
-        raise _invalid(name, f"bounds must be finite, got {spec!r}")
-    return np.linspace(lo_f, hi_f, int(n))
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise _invalid(name, f"the number of points must be a positive integer, got {_shown(n)}")
+    if n > max_poses:
+        raise _invalid(
+            name,
+            f"{_shown(int(n))} points exceed max_poses = {max_poses} (pass a larger max_poses= to "
+            "grid to allow more poses)",
+        )
+    return (
+        _coordinate(name, lo, "the lower bound"),
+        _coordinate(name, hi, "the upper bound"),
+        int(n),
+    )
 
 
 def grid(
@@ -91,6 +147,7 @@ def grid(
     y: float | tuple[float, float, int],
     z: float | tuple[float, float, int],
     rotation: ArrayLike = (0.0, 0.0, 0.0),
+    max_poses: int = MAX_POSES,
 ) -> PoseGrid:
     """A box (or slice, with a fixed coordinate) of poses with one orientation.
 
@@ -99,28 +156,198 @@ def grid(
     robot : Robot
         The robot (a point platform needs zero rotation).
     x, y, z : float or (lo, hi, n)
-        A fixed coordinate [m] or ``n`` evenly spaced values from ``lo`` to ``hi``.
+        A fixed coordinate [m] or ``n`` evenly spaced values from ``lo`` to ``hi``. Values are
+        finite real numbers (not booleans) within ±:data:`MAX_COORDINATE` (1e6 m); ``n`` is a
+        positive integer.
     rotation : array_like, shape (3,), optional
         Rotation vector of every pose [rad].
+    max_poses : int, optional
+        Largest number of poses ``nx·ny·nz`` allowed, checked before anything is allocated.
+        Default :data:`MAX_POSES` (10⁷).
 
     Returns
     -------
     PoseGrid
         ``(nx·ny·nz, 6)`` poses in C order over ``(x, y, z)``.
+
+    Raises
+    ------
+    InvalidInputError
+        If an axis is not a finite value or ``(lo, hi, n)`` as above, the grid would have more
+        than ``max_poses`` poses (the error names the axis), or ``rotation`` is not 3 finite
+        real numbers (zero for a point platform).
     """
-    axes = {k: _axis(k, v) for k, v in (("x", x), ("y", y), ("z", z))}
-    rot = as_float_array("rotation", rotation).reshape(-1)
-    if rot.size != 3 or not np.isfinite(rot).all():
+    if not isinstance(robot, Robot):
+        raise _invalid("robot", f"expected a Robot, got {type(robot).__name__}")
+    limit = check_int("max_poses", max_poses)
+    specs = {k: _axis_spec(k, v, limit) for k, v in (("x", x), ("y", y), ("z", z))}
+    shape = tuple(n for _, _, n in specs.values())
+    total = shape[0] * shape[1] * shape[2]
+    if total > limit:
+        widest = max(specs, key=lambda k: specs[k][2])
+        raise _invalid(
+            widest,
+            f"{specs[widest][2]} points make {shape[0]} × {shape[1]} × {shape[2]} = {total} "
+            f"poses (x × y × z), more than max_poses = {limit} (pass a larger max_poses= to "
+            "grid to allow more poses)",
+        )
+    rot = _real_array("rotation", rotation, None).reshape(-1)
+    if rot.size != 3:
         raise _invalid("rotation", f"expected 3 finite numbers, got {rot.tolist()}")
     if robot.platform.kind == "point" and np.any(rot != 0):
         raise _invalid("rotation", "a point platform has no orientation")
-    gx, gy, gz = np.meshgrid(axes["x"], axes["y"], axes["z"], indexing="ij")
-    n = gx.size
-    poses = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel(), np.tile(rot, (n, 1))])
+    axes = {k: np.linspace(lo, hi, n) for k, (lo, hi, n) in specs.items()}
+    poses = np.empty((total, 6))
+    view = poses.reshape(*shape, 6)
+    view[..., 0] = axes["x"][:, None, None]
+    view[..., 1] = axes["y"][None, :, None]
+    view[..., 2] = axes["z"][None, None, :]
+    view[..., 3:] = rot
     out = poses.view(PoseGrid)
-    out.grid_shape = gx.shape
+    out.grid_shape = shape
     out.axes = axes
     return out
+
+
+SWEEP_FILE_SUFFIXES = (".npz", ".nc")
+"""File formats of :meth:`SweepResult.save`: numpy ``.npz`` and netCDF-3 ``.nc``."""
+
+
+def _sweep_path(path: object) -> Path:
+    """A :meth:`SweepResult.save` / :meth:`SweepResult.load_file` path, checked."""
+    p = Path(_path_argument("path", path))
+    if p.suffix not in SWEEP_FILE_SUFFIXES:
+        raise _invalid("path", f"expected a .npz or .nc file name, got {p.name!r}")
+    return p
+
+
+def _not_a_sweep(path: Path, reason: str) -> InvalidInputError:
+    return _invalid("path", f"{path}: not a sweep result written by SweepResult.save ({reason})")
+
+
+def _sweep_fields_npz(z: Any) -> dict[str, Any]:
+    """The fields of a :class:`SweepResult` from an open ``.npz`` archive, unchecked."""
+    missing = [k for k in _NPZ_KEYS if k not in z.files]
+    if missing:
+        raise KeyError(f"no {', '.join(repr(k) for k in missing)} entries")
+    return {
+        "poses": z["poses"],
+        "status": z["status"],
+        "messages": z["messages"].tolist(),
+        "data": {k[5:]: z[k] for k in z.files if k.startswith("data_")},
+        "grid_shape": z["grid_shape"].tolist(),
+        "axes": {k[5:]: z[k] for k in z.files if k.startswith("axis_")},
+        "cable_names": z["cable_names"].tolist(),
+        "wrench": z["load_wrench"],
+        "added_mass": z["load_added_mass"],
+    }
+
+
+_NPZ_KEYS = (
+    "poses",
+    "status",
+    "messages",
+    "grid_shape",
+    "cable_names",
+    "load_wrench",
+    "load_added_mass",
+)
+
+
+def _sweep_fields_nc(ds: Any) -> dict[str, Any]:
+    """The fields of a :class:`SweepResult` from an ``xarray.Dataset``, unchecked."""
+    missing = [k for k in ("poses", "status", "cable") if k not in ds.variables]
+    missing += [k for k in ("load_wrench", "load_added_mass") if k not in ds.attrs]
+    if missing:
+        raise KeyError(f"no {', '.join(repr(k) for k in missing)} variables or attributes")
+    gridded = "x" in ds.dims
+    shape = [int(ds.sizes[d]) for d in ("x", "y", "z")] if gridded else []
+    n = int(np.prod(shape)) if gridded else int(ds.sizes["pose"])
+    data = {}
+    for k, v in ds.data_vars.items():
+        if k in ("status", "poses", "messages"):
+            continue
+        arr = np.asarray(v.values)
+        data[str(k)] = arr.reshape(n, -1) if "cable" in v.dims else arr.reshape(n)
+    messages = (
+        [str(s) for s in np.asarray(ds["messages"].values).reshape(n)]
+        if "messages" in ds.variables
+        else [""] * n  # written before messages were kept
+    )
+    return {
+        "poses": np.asarray(ds["poses"].values).reshape(n, 6),
+        "status": np.asarray(ds["status"].values).reshape(n),
+        "messages": messages,
+        "data": data,
+        "grid_shape": shape,
+        "axes": {d: np.asarray(ds[d].values) for d in ("x", "y", "z")} if gridded else {},
+        "cable_names": [str(c) for c in np.asarray(ds["cable"].values).reshape(-1)],
+        "wrench": np.asarray(ds.attrs["load_wrench"]),
+        "added_mass": ds.attrs["load_added_mass"],
+    }
+
+
+def _checked_sweep_fields(path: Path, f: dict[str, Any]) -> dict[str, Any]:
+    """The keyword arguments of :class:`SweepResult` from a file's fields, checked."""
+    poses = np.asarray(f["poses"])
+    if poses.dtype.kind != "f" or poses.ndim != 2 or poses.shape[1] != 6:
+        raise _not_a_sweep(path, f"poses: expected (N, 6) floats, got {poses.dtype} {poses.shape}")
+    n = poses.shape[0]
+    status = np.asarray(f["status"])
+    if status.dtype.kind not in "iu" or status.shape != (n,):
+        raise _not_a_sweep(
+            path, f"status: expected {n} integers, got {status.dtype} {status.shape}"
+        )
+    info = np.iinfo(np.int32)
+    if n and (int(status.min()) < info.min or int(status.max()) > info.max):
+        raise _not_a_sweep(path, "status: codes out of range")
+    messages = f["messages"]
+    if not (isinstance(messages, list) and all(isinstance(m, str) for m in messages)):
+        raise _not_a_sweep(path, "messages: expected strings")
+    if len(messages) != n:
+        raise _not_a_sweep(path, f"messages: expected {n}, got {len(messages)}")
+    names = f["cable_names"]
+    if not (isinstance(names, list) and names and all(isinstance(c, str) for c in names)):
+        raise _not_a_sweep(path, "cable_names: expected strings")
+    data: dict[str, FloatArray] = {}
+    for key, value in f["data"].items():
+        arr = np.asarray(value)
+        shapes = ((n,), (n, len(names)))
+        if arr.dtype.kind not in "iuf" or arr.shape not in shapes:
+            raise _not_a_sweep(
+                path, f"{key}: expected numbers of shape {shapes}, got {arr.dtype} {arr.shape}"
+            )
+        data[key] = arr
+    shape = f["grid_shape"]
+    if not (
+        isinstance(shape, list)
+        and len(shape) in (0, 3)
+        and all(isinstance(k, int) and k >= 1 for k in shape)
+        and (not shape or math.prod(shape) == n)
+    ):
+        raise _not_a_sweep(path, f"grid_shape: {shape} does not hold the {n} poses")
+    axes = {k: np.asarray(v) for k, v in f["axes"].items()}
+    expected_axes = {"x": shape[0], "y": shape[1], "z": shape[2]} if shape else {}
+    if {k: v.shape for k, v in axes.items()} != {k: (m,) for k, m in expected_axes.items()} or any(
+        v.dtype.kind != "f" for v in axes.values()
+    ):
+        raise _not_a_sweep(path, f"axes: expected x, y, z of {shape} points")
+    wrench = np.asarray(f["wrench"])
+    added = np.asarray(f["added_mass"])
+    if wrench.dtype.kind not in "iuf" or wrench.size != 6 or added.dtype.kind not in "iuf":
+        raise _not_a_sweep(path, "load: expected a 6-wrench and an added mass")
+    if added.size != 1:
+        raise _not_a_sweep(path, "load: expected one added mass")
+    return {
+        "poses": poses,
+        "status": status.astype(np.int32),
+        "messages": messages,
+        "data": data,
+        "grid_shape": tuple(shape),
+        "axes": axes,
+        "cable_names": tuple(names),
+        "load": {"wrench": wrench.reshape(6).astype(np.float64), "added_mass": float(added)},
+    }
 
 
 @dataclass(frozen=True)
@@ -165,15 +392,45 @@ class SweepResult:
         """True where the pose was solved."""
         return np.asarray(self.status == STATUS_OK)
 
-    def on_grid(self, name: str) -> FloatArray:
-        """Quantity ``name`` reshaped to the grid, ``grid_shape (+ (m,))``."""
+    def on_grid(self, name: str) -> NDArray[Any]:
+        """Quantity ``name`` reshaped to the grid, ``grid_shape (+ (m,))``.
+
+        Parameters
+        ----------
+        name : str
+            A key of :attr:`data`, or ``"status"`` or ``"poses"`` (shape ``grid_shape + (6,)``).
+
+        Returns
+        -------
+        numpy.ndarray
+            A view of the data, ``grid_shape`` or ``grid_shape + (m,)``.
+
+        Raises
+        ------
+        InvalidInputError
+            If the sweep was not built from a :func:`grid` (``field`` is ``"grid_shape"``) or
+            ``name`` is not a quantity of this result (the message lists them).
+        """
         if not self.grid_shape:
             raise _invalid("grid_shape", "this sweep was not built from a grid")
-        v = self.data[name]
+        arrays: dict[str, NDArray[Any]] = {**self.data, "status": self.status, "poses": self.poses}
+        if not isinstance(name, str) or name not in arrays:
+            raise _invalid(
+                "name", f"unknown quantity {name!r}; expected one of: {', '.join(arrays)}"
+            )
+        v = arrays[name]
         return v.reshape(*self.grid_shape, *v.shape[1:])
 
     def to_xarray(self) -> Any:
-        """The result as an ``xarray.Dataset`` (needs the optional ``xarray`` extra)."""
+        """The result as an ``xarray.Dataset`` (needs the optional ``xarray`` extra).
+
+        Returns
+        -------
+        xarray.Dataset
+            One variable per quantity of :attr:`data`, and ``status``, ``messages`` (strings)
+            and ``poses``; dimensions ``x, y, z`` (a grid) or ``pose``, and ``cable``; the load
+            in the attributes ``load_wrench`` and ``load_added_mass``.
+        """
         import xarray as xr
 
         if self.grid_shape:
@@ -193,78 +450,119 @@ class SweepResult:
             else:
                 variables[k] = (dims, v.reshape(shape))
         variables["status"] = (dims, self.status.reshape(shape))
+        variables["messages"] = (dims, np.array(self.messages, dtype=str).reshape(shape))
         variables["poses"] = ((*dims, "component"), self.poses.reshape(*shape, 6))
         ds = xr.Dataset(variables, coords=coords)
         ds.attrs["load_wrench"] = np.asarray(self.load.get("wrench", np.zeros(6)))
         ds.attrs["load_added_mass"] = float(self.load.get("added_mass", 0.0))
         return ds
 
-    def save(self, path: str | Path) -> Path:
-        """Save as ``.npz`` (numpy) or ``.nc`` (netCDF, needs xarray); returns the path."""
-        p = Path(path)
+    def save(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+        """Save as ``.npz`` (numpy) or ``.nc`` (netCDF-3, needs xarray).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            File name ending in ``.npz`` or ``.nc``; its directory must exist.
+        overwrite : bool, optional
+            Replace an existing file. Default False: an existing file is refused.
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``. The file is written whole or not at all: into a temporary file in the
+            same directory, then renamed onto ``path``.
+
+        Raises
+        ------
+        InvalidInputError
+            If ``path`` is not a ``.npz`` or ``.nc`` path, its directory does not exist, the
+            file exists (without ``overwrite=True``) or cannot be written (``field`` is
+            ``"path"``).
+        """
+        p = _sweep_path(path)
+        if not isinstance(overwrite, (bool, np.bool_)):
+            raise _invalid("overwrite", f"expected True or False, got {overwrite!r}")
         if p.suffix == ".nc":
-            self.to_xarray().to_netcdf(p, engine="scipy")
-            return p
-        if p.suffix != ".npz":
-            raise _invalid("path", f"expected a .npz or .nc file name, got {p.name!r}")
-        arrays: dict[str, Any] = {f"data_{k}": v for k, v in self.data.items()}
-        arrays.update({f"axis_{k}": v for k, v in self.axes.items()})
-        np.savez(
-            p,
-            poses=self.poses,
-            status=self.status,
-            messages=np.array(self.messages, dtype=str),
-            grid_shape=np.array(self.grid_shape, dtype=np.int64),
-            cable_names=np.array(self.cable_names, dtype=str),
-            load_wrench=np.asarray(self.load.get("wrench", np.zeros(6))),
-            load_added_mass=np.array(float(self.load.get("added_mass", 0.0))),
-            **arrays,
-        )
+            ds = self.to_xarray()
+
+            def write(f: BinaryIO) -> None:
+                ds.to_netcdf(f, engine="scipy")
+
+        else:
+            arrays: dict[str, Any] = {f"data_{k}": v for k, v in self.data.items()}
+            arrays.update({f"axis_{k}": v for k, v in self.axes.items()})
+            arrays.update(
+                poses=self.poses,
+                status=self.status,
+                messages=np.array(self.messages, dtype=str),
+                grid_shape=np.array(self.grid_shape, dtype=np.int64),
+                cable_names=np.array(self.cable_names, dtype=str),
+                load_wrench=np.asarray(self.load.get("wrench", np.zeros(6))),
+                load_added_mass=np.array(float(self.load.get("added_mass", 0.0))),
+            )
+
+            def write(f: BinaryIO) -> None:
+                np.savez(f, **arrays)
+
+        _write_whole(p, write, overwrite=bool(overwrite))
         return p
 
     @classmethod
-    def load_file(cls, path: str | Path) -> SweepResult:
-        """Read a result written by :meth:`save` (``.npz`` or ``.nc``)."""
-        p = Path(path)
-        if p.suffix == ".nc":
-            import xarray as xr
+    def load_file(cls, path: str | os.PathLike[str]) -> SweepResult:
+        """Read a result written by :meth:`save` (``.npz`` or ``.nc``).
 
-            ds = xr.load_dataset(p, engine="scipy")
-            gridded = "x" in ds.dims
-            shape = tuple(int(ds.sizes[d]) for d in ("x", "y", "z")) if gridded else ()
-            n = int(np.prod(shape)) if gridded else int(ds.sizes["pose"])
-            data = {}
-            for k, v in ds.data_vars.items():
-                if k in ("status", "poses"):
-                    continue
-                arr = np.asarray(v.values)
-                data[str(k)] = arr.reshape(n, -1) if "cable" in v.dims else arr.reshape(n)
-            return cls(
-                poses=np.asarray(ds["poses"].values).reshape(n, 6),
-                status=np.asarray(ds["status"].values).reshape(n).astype(np.int32),
-                messages=[""] * n,
-                data=data,
-                grid_shape=shape,
-                axes={d: np.asarray(ds[d].values) for d in ("x", "y", "z")} if gridded else {},
-                cable_names=tuple(str(c) for c in ds["cable"].values),
-                load={
-                    "wrench": np.asarray(ds.attrs["load_wrench"]).reshape(6),
-                    "added_mass": float(ds.attrs["load_added_mass"]),
-                },
-            )
-        with np.load(p) as z:
-            data = {k[5:]: z[k] for k in z.files if k.startswith("data_")}
-            axes = {k[5:]: z[k] for k in z.files if k.startswith("axis_")}
-            return cls(
-                poses=z["poses"],
-                status=z["status"],
-                messages=[str(s) for s in z["messages"]],
-                data=data,
-                grid_shape=tuple(int(v) for v in z["grid_shape"]),
-                axes=axes,
-                cable_names=tuple(str(s) for s in z["cable_names"]),
-                load={"wrench": z["load_wrench"], "added_mass": float(z["load_added_mass"])},
-            )
+        Parameters
+        ----------
+        path : str or os.PathLike
+            A ``.npz`` or ``.nc`` file written by :meth:`save`.
+
+        Returns
+        -------
+        SweepResult
+            Equal to the one saved: ``status`` int32, ``messages`` kept (a ``.nc`` file written
+            before messages were saved gives empty ones).
+
+        Raises
+        ------
+        InvalidInputError
+            If ``path`` is not a ``.npz`` or ``.nc`` path, does not exist or cannot be read, or
+            the file is not a sweep result (not a ``.npz``/netCDF-3 file, truncated, or without
+            the entries of a sweep, or inconsistent ones); the message names the file and
+            ``field`` is ``"path"``.
+        """
+        p = _sweep_path(path)
+        netcdf = p.suffix == ".nc"
+        if netcdf:
+            import xarray  # noqa: F401 (the optional extra: ImportError before reading)
+        try:
+            f = open(p, "rb")  # closed by the with below
+        except FileNotFoundError:
+            raise _invalid("path", f"{p}: file not found") from None
+        except OSError as exc:
+            reason = exc.strerror or str(exc)
+            raise _invalid("path", f"{p}: cannot read the file ({reason})") from None
+        with f:
+            magic = f.read(4)
+            f.seek(0)
+            if netcdf and magic[:3] != b"CDF":
+                raise _not_a_sweep(p, "not a netCDF-3 file")
+            if not netcdf and magic[:2] != b"PK":
+                raise _not_a_sweep(p, "not a .npz (zip) archive")
+            try:
+                if netcdf:
+                    import xarray as xr
+
+                    fields = _sweep_fields_nc(xr.load_dataset(f, engine="scipy"))
+                else:
+                    with np.load(f, allow_pickle=False) as z:
+                        fields = _sweep_fields_npz(z)
+            except MemoryError:
+                raise
+            except Exception as exc:  # truncated or foreign files fail in many ways
+                reason = str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)
+                raise _not_a_sweep(p, f"{type(exc).__name__}: {reason}") from None
+        return cls(**_checked_sweep_fields(p, fields))
 
 
 def _first_dsm_frequency(core: Any, omega_sag: FloatArray, ok: NDArray[np.bool_]) -> Any:
@@ -335,13 +633,22 @@ def _run_chunk(
     omega_sag = out.pop("first_omega_sag_static")
     cable_modes = out.pop("cable_modes_below_sag_static")
     if flags["frequency"]:
-        ok = (out["status"] == STATUS_OK) & (freq_status == STATUS_OK)
+        # The core kept a DSM exactly where it computed the sag-static frequency.
+        ok = np.isfinite(omega_sag)
         omega_dsm, search_status = _first_dsm_frequency(core, omega_sag, ok)
         failed = search_status != STATUS_OK
         # A failed search fails the pose's frequencies as a whole, as any frequency failure.
         freq_status = np.where(failed, search_status, freq_status)
         for v in (omega_spring, omega_sag, cable_modes):
             v[failed] = np.nan
+        status, messages = out["status"], out["messages"]
+        for k in np.flatnonzero(failed & (status == STATUS_OK)):
+            status[k] = search_status[k]
+            messages[k] = "natural frequencies: " + (
+                "unstable equilibrium: the robot DSM is indefinite at zero frequency"
+                if search_status[k] == STATUS_DEGENERATE
+                else f"no mode found below {2**MAX_DOUBLINGS} x the sag-static frequency"
+            )
     hz = 0.5 / np.pi
     out["first_frequency_dsm"] = omega_dsm * hz
     out["first_frequency_spring"] = omega_spring * hz
@@ -350,6 +657,62 @@ def _run_chunk(
     out["pose_error_status"] = out["pose_error_status"].astype(np.float64)
     out["frequency_status"] = freq_status.astype(np.float64)
     return out
+
+
+DASK_RETRIES = 2
+"""Times a Dask task of a sweep is retried when its worker is lost."""
+
+
+def _run_on_cluster(
+    client: Any,
+    robot: Robot,
+    poses: FloatArray,
+    bounds: list[tuple[int, int]],
+    wrench: FloatArray,
+    added: float,
+    flags: dict[str, bool],
+    report: Callable[[int, int], None] | None,
+) -> list[dict[str, Any]]:
+    """The chunks of a sweep as Dask tasks, the robot scattered once under a key of its own."""
+    if not (
+        callable(getattr(client, "submit", None)) and callable(getattr(client, "scatter", None))
+    ):
+        raise _invalid("client", f"expected a distributed.Client, got {type(client).__name__}")
+    # hash=False: a fresh key per sweep, so back-to-back sweeps of one robot never share (and
+    # release under each other) the scattered data.
+    robot_future = client.scatter(robot, broadcast=True, hash=False)
+    futures = [
+        client.submit(
+            _run_chunk,
+            robot_future,
+            poses[a:b],
+            wrench,
+            added,
+            flags,
+            False,
+            1,
+            pure=False,
+            retries=DASK_RETRIES,
+        )
+        for a, b in bounds
+    ]
+    parts = []
+    try:
+        for i, fut in enumerate(futures):
+            try:
+                parts.append(fut.result())
+            except CdprError:
+                raise
+            except Exception as exc:
+                raise ClusterError(
+                    f"the Dask cluster could not finish chunk {i + 1} of {len(futures)} "
+                    f"(poses {bounds[i][0]}..{bounds[i][1] - 1}): {type(exc).__name__}: {exc}"
+                ) from exc
+            if report is not None:
+                report(i + 1, len(futures))
+    finally:
+        client.cancel([*futures, robot_future])
+    return parts
 
 
 def sweep(
@@ -398,8 +761,8 @@ def sweep(
     bad = [q for q in quantities if q not in QUANTITIES]
     if bad:
         raise _invalid("quantities", f"unknown {bad}; expected some of {list(QUANTITIES)}")
-    if not isinstance(chunk, (int, np.integer)) or chunk < 1:
-        raise _invalid("chunk", f"expected a positive integer, got {chunk!r}")
+    chunk = check_int("chunk", chunk)
+    threads = check_threads(threads)
     if progress is not None and progress is not False and not callable(progress):
         raise _invalid("progress", f"expected a callable(done, total) or None, got {progress!r}")
     report = progress if callable(progress) else None
@@ -416,17 +779,7 @@ def sweep(
     bounds = [(a, min(a + chunk, n)) for a in range(0, n, chunk)] or [(0, 0)]
     parts: list[dict[str, Any]] = []
     if client is not None:
-        robot_future = client.scatter(robot, broadcast=True)
-        futures = [
-            client.submit(
-                _run_chunk, robot_future, p[a:b], wrench, added, flags, False, 1, pure=False
-            )
-            for a, b in bounds
-        ]
-        for i, fut in enumerate(futures):
-            parts.append(fut.result())
-            if report is not None:
-                report(i + 1, len(futures))
+        parts = _run_on_cluster(client, robot, p, bounds, wrench, added, flags, report)
     else:
         for i, (a, b) in enumerate(bounds):
             parts.append(_run_chunk(robot, p[a:b], wrench, added, flags, parallel, threads))

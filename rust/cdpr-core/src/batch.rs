@@ -174,13 +174,13 @@ pub fn inverse_batch(
     let n = rows("poses", poses, 6)?;
     check_len("wrench", rows("wrench", wrenches, 6)?, n)?;
     check_len("added_mass", added_mass.len(), n)?;
-    Ok(map_indexed(n, parallel, |k| {
+    map_indexed(n, parallel, |k| {
         let pose = Pose::from_slice("pose", &poses[6 * k..6 * k + 6])?;
         let load = Load::from_slice(&wrenches[6 * k..6 * k + 6], added_mass[k])?;
         let st = inverse(robot, &pose, model, &load, opts)?;
         let stable = is_stable(robot, &st).unwrap_or(false);
         Ok((st, stable))
-    }))
+    })
 }
 
 /// Forward statics of unstrained lengths `l0` `(m,)` under `n` loads (`wrenches` `(n, 6)`,
@@ -202,10 +202,10 @@ pub fn forward_batch(
     let n = rows("wrench", wrenches, 6)?;
     check_len("added_mass", added_mass.len(), n)?;
     check_len("unstrained_lengths", l0.len(), robot.m())?;
-    Ok(map_indexed(n, parallel, |k| {
+    map_indexed(n, parallel, |k| {
         let load = Load::from_slice(&wrenches[6 * k..6 * k + 6], added_mass[k])?;
         let st = forward(robot, l0, model, &load, initial, opts)?;
         let stable = is_stable(robot, &st)?;
         Ok((st, stable))
-    }))
+    })
 }

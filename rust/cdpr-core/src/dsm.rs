@@ -11,7 +11,7 @@
 //! All functions are generic over the scalar: `f64` for undamped evaluations (counts, modes) and
 //! `Complex<f64>` with loss factor or viscous damping (FRFs).
 
-use crate::error::CdprError;
+use crate::error::{try_with_capacity, CdprError};
 use crate::fe_chain::FeCable;
 use crate::parallel::map_indexed;
 use crate::platform::{assemble, geometric_stiffness, platform_mass};
@@ -621,7 +621,7 @@ impl DsmModel {
                 (j0, negative_count(&m))
             }
             None => self.dsm.count(omegas[k]),
-        });
+        })?;
         Ok(CountColumns::from_pairs(&pairs))
     }
 
@@ -637,14 +637,15 @@ impl DsmModel {
     ) -> Result<Vec<f64>, CdprError> {
         check_frequencies(omegas)?;
         let chains = self.chains(fe)?;
+        let dof = self.dsm.dof();
+        let mut out = try_with_capacity("omegas", omegas.len().checked_mul(dof * dof))?;
         let ms = map_indexed(omegas.len(), parallel, |k| {
             let m = match chains {
                 Some(ch) => self.dsm.fe_matrix(ch, omegas[k]).0,
                 None => self.dsm.matrix(omegas[k]),
             };
             (&m + m.transpose()) * 0.5
-        });
-        let mut out = Vec::with_capacity(ms.len() * self.dsm.dof() * self.dsm.dof());
+        })?;
         for m in &ms {
             push_row_major(&mut out, m);
         }
@@ -666,6 +667,7 @@ impl DsmModel {
         check_frequencies(omegas)?;
         damping.check()?;
         let n = self.dsm.dof();
+        let mut out = try_with_capacity("omegas", omegas.len().checked_mul(n * n))?;
         let ms = map_indexed(omegas.len(), parallel, |k| {
             let m = self.dsm.matrix_damped(omegas[k], damping);
             if inverse {
@@ -675,8 +677,7 @@ impl DsmModel {
             } else {
                 m
             }
-        });
-        let mut out = Vec::with_capacity(ms.len() * n * n);
+        })?;
         for m in &ms {
             push_row_major(&mut out, m);
         }
@@ -698,7 +699,7 @@ impl DsmModel {
         damping.check()?;
         Ok(map_indexed(omegas.len(), parallel, |k| {
             self.dsm.slogdet(omegas[k], damping)
-        })
+        })?
         .into_iter()
         .unzip())
     }
@@ -711,7 +712,10 @@ impl DsmModel {
     pub fn cable_blocks(&self, omegas: &[f64], fe: bool) -> Result<Vec<f64>, CdprError> {
         check_frequencies(omegas)?;
         let chains = self.chains(fe)?;
-        let mut out = Vec::with_capacity(omegas.len() * self.dsm.cables.len() * 9);
+        let mut out = try_with_capacity(
+            "omegas",
+            omegas.len().checked_mul(self.dsm.cables.len() * 9),
+        )?;
         for &om in omegas {
             for (i, c) in self.dsm.cables.iter().enumerate() {
                 let b = match chains {

@@ -18,6 +18,8 @@ pub enum Status {
     Infeasible = 4,
     /// A degenerate configuration the model cannot represent; outputs are NaN.
     Degenerate = 5,
+    /// The caller interrupted the batch (Ctrl-C); no outputs.
+    Interrupted = 6,
 }
 
 impl Status {
@@ -37,6 +39,7 @@ impl fmt::Display for Status {
             Status::Slack => "slack cable",
             Status::Infeasible => "infeasible",
             Status::Degenerate => "degenerate configuration",
+            Status::Interrupted => "interrupted",
         };
         f.write_str(s)
     }
@@ -90,6 +93,9 @@ pub enum CdprError {
         /// Indices of the cables concerned (empty when not about one cable).
         cables: Vec<usize>,
     },
+    /// The work was interrupted by its caller before it finished.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 impl CdprError {
@@ -125,7 +131,9 @@ impl CdprError {
             CdprError::Slack { cables, .. }
             | CdprError::Infeasible { cables, .. }
             | CdprError::Degenerate { cables, .. } => cables,
-            CdprError::InvalidInput { .. } | CdprError::NotConverged { .. } => &[],
+            CdprError::InvalidInput { .. }
+            | CdprError::NotConverged { .. }
+            | CdprError::Interrupted => &[],
         }
     }
 
@@ -183,6 +191,7 @@ impl CdprError {
                     cables,
                 }
             }
+            CdprError::Interrupted => CdprError::Interrupted,
         }
     }
 
@@ -195,6 +204,7 @@ impl CdprError {
             CdprError::Slack { .. } => Status::Slack,
             CdprError::Infeasible { .. } => Status::Infeasible,
             CdprError::Degenerate { .. } => Status::Degenerate,
+            CdprError::Interrupted => Status::Interrupted,
         }
     }
 
@@ -250,4 +260,28 @@ pub fn check_non_negative(field: &str, value: f64) -> Result<f64, CdprError> {
     } else {
         Err(CdprError::invalid(field, value, "must be finite and >= 0"))
     }
+}
+
+/// The most numbers one output of the core may hold, `2³⁰` (8 GiB of `f64`): a size computed
+/// from user input above it is an input error, not an allocation that aborts the process.
+pub const MAX_OUTPUT_LEN: usize = 1 << 30;
+
+/// An empty vector with room for `len` elements, or an error naming `field` when `len`
+/// overflows, exceeds [`MAX_OUTPUT_LEN`] or cannot be allocated.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] naming `field` and the requested length.
+pub fn try_with_capacity<T>(field: &str, len: Option<usize>) -> Result<Vec<T>, CdprError> {
+    let too_big = || {
+        CdprError::invalid(
+            field,
+            len.map_or(f64::INFINITY, |n| n as f64),
+            format!("the output would hold more than {MAX_OUTPUT_LEN} numbers"),
+        )
+    };
+    let n = len.filter(|&n| n <= MAX_OUTPUT_LEN).ok_or_else(too_big)?;
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| CdprError::invalid(field, n as f64, "not enough memory for the output"))?;
+    Ok(v)
 }

@@ -9,7 +9,7 @@
 //! Wittrick–Williams search applies to the FE model, with axial inertia included.
 
 use crate::catenary::State;
-use crate::error::CdprError;
+use crate::error::{try_with_capacity, CdprError};
 use crate::state::CableStatics;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
@@ -43,7 +43,7 @@ impl FeCable {
             Ok(cs.plane.to_world(p[0], p[1]))
         };
         let de = l0 / elements as f64;
-        let mut k = Vec::with_capacity(elements);
+        let mut k = try_with_capacity("elements", Some(elements))?;
         let mut prev = point(0.0)?;
         for e in 0..elements {
             let next = if e + 1 == elements {
@@ -61,7 +61,8 @@ impl FeCable {
             k.push(nn * (cs.ea / de) + (Matrix3::identity() - nn) * (te / le));
             prev = next;
         }
-        let mut mass = vec![density * de; elements];
+        let mut mass = try_with_capacity("elements", Some(elements))?;
+        mass.resize(elements, density * de);
         mass[elements - 1] = 0.5 * density * de; // B carries half an element
         Ok(FeCable { k, mass })
     }

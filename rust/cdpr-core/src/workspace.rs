@@ -77,6 +77,8 @@ pub struct SweepPoint {
     pub pose_error_status: Status,
     /// Status of the frequencies (e.g. an unstable equilibrium).
     pub frequency_status: Status,
+    /// What failed, when a requested quantity failed (empty otherwise).
+    pub message: String,
 }
 
 fn block_min(k: &DMatrix<f64>, start: usize) -> f64 {
@@ -156,6 +158,7 @@ pub fn sweep_pose(
         cable_modes_below_platform: 0,
         pose_error_status: Status::Ok,
         frequency_status: Status::Ok,
+        message: String::new(),
     };
     let dsm = RobotDsm::new(robot, &cat)?;
     p.max_lambda2 = dsm.cables.iter().map(|c| c.lambda2).fold(0.0, f64::max);
@@ -180,7 +183,10 @@ pub fn sweep_pose(
                 p.pose_error = pe;
                 p.rotation_error = re;
             }
-            Err(e) => p.pose_error_status = e.status(),
+            Err(e) => {
+                p.pose_error_status = e.status();
+                p.message = format!("pose error under the load: {e}");
+            }
         }
     }
     if !opts.frequency {
@@ -194,6 +200,9 @@ pub fn sweep_pose(
         }
         Err(e) => {
             p.frequency_status = e.status();
+            if p.message.is_empty() {
+                p.message = format!("natural frequencies: {e}");
+            }
             Ok((p, None))
         }
     }
@@ -243,9 +252,11 @@ pub struct SweepColumns {
     pub pose_error_status: Vec<i32>,
     /// Status of the frequencies, `(n,)`.
     pub frequency_status: Vec<i32>,
-    /// Status of the pose (0: its statics solved), `(n,)`.
+    /// Status of the pose, `(n,)`: 0 when every requested quantity was computed, else the
+    /// status of the first that failed (the statics, then the pose error, then the
+    /// frequencies); the quantities that were computed are kept.
     pub status: Vec<i32>,
-    /// Error message of each failed pose (empty when solved), `(n,)`.
+    /// What failed at each pose (empty when nothing did), `(n,)`.
     pub messages: Vec<String>,
 }
 
@@ -272,7 +283,7 @@ pub fn sweep(
     let items = map_indexed(n, parallel, |k| {
         let pose = Pose::from_slice("pose", &poses[6 * k..6 * k + 6])?;
         sweep_pose(robot, &pose, opts)
-    });
+    })?;
     let m = robot.m();
     let nan = f64::NAN;
     let per_pose = || vec![nan; n];
@@ -327,6 +338,13 @@ pub fn sweep(
                 }
                 c.pose_error_status[k] = p.pose_error_status.code();
                 c.frequency_status[k] = p.frequency_status.code();
+                let failed = [p.pose_error_status, p.frequency_status]
+                    .into_iter()
+                    .find(|s| *s != Status::Ok);
+                if let Some(s) = failed {
+                    c.status[k] = s.code();
+                    c.messages[k] = p.message;
+                }
                 dsms.push(dsm);
             }
             Err(e) => {
@@ -368,7 +386,7 @@ impl Sweep {
                 },
             )
             .collect::<Result<Vec<_>, _>>()?;
-        let pairs = map_indexed(items.len(), parallel, |k| dsms[k].count(omegas[k]));
+        let pairs = map_indexed(items.len(), parallel, |k| dsms[k].count(omegas[k]))?;
         Ok(CountColumns::from_pairs(&pairs))
     }
 }

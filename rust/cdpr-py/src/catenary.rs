@@ -3,7 +3,7 @@
 
 use crate::arrays::Input;
 use crate::error::CoreError;
-use crate::run;
+use crate::{run, LONG_CHEAP};
 use cdpr_core::catenary::batch::{
     profile_batch, solve_batch, spatial_batch, state_batch, CableColumns, SolveColumns,
 };
@@ -76,6 +76,7 @@ pub fn catenary_solve(
 pub fn catenary_check_state(fx: f64, fz: f64, l0: f64, weight: f64, ea: f64) -> PyResult<()> {
     Cable::new(l0, weight, ea)
         .and_then(|c| State::new(fx, fz, &c))
+        .and_then(|s| s.outputs())
         .map(|_| ())
         .map_err(|e| CoreError(e).into())
 }
@@ -129,7 +130,10 @@ pub fn catenary_solve_batch<'py>(
         ea: ea.slice()?,
     };
     let opts = options(max_iter, rtol_position, rtol_force);
-    let out = run(py, threads, || solve_batch(x, z, cols, &opts, parallel))?.map_err(CoreError)?;
+    let out = run(py, threads, x.len() >= LONG_CHEAP, || {
+        solve_batch(x, z, cols, &opts, parallel)
+    })?
+    .map_err(CoreError)?;
     solve_dict(py, out)
 }
 
@@ -158,7 +162,10 @@ pub fn catenary_state_batch<'py>(
         weight: weight.slice()?,
         ea: ea.slice()?,
     };
-    let out = run(py, None, || state_batch(fx, fz, cols, parallel))?.map_err(CoreError)?;
+    let out = run(py, None, fx.len() >= LONG_CHEAP, || {
+        state_batch(fx, fz, cols, parallel)
+    })?
+    .map_err(CoreError)?;
     let d = PyDict::new(py);
     d.set_item("endpoint", out.endpoint.into_pyarray(py))?;
     d.set_item("flexibility", out.flexibility.into_pyarray(py))?;
@@ -202,7 +209,10 @@ pub fn catenary_spatial_batch<'py>(
         ea: ea.slice()?,
     };
     let opts = options(max_iter, rtol_position, rtol_force);
-    let out = run(py, None, || spatial_batch(a, b, cols, &opts, parallel))?.map_err(CoreError)?;
+    let out = run(py, None, cols.l0.len() >= LONG_CHEAP, || {
+        spatial_batch(a, b, cols, &opts, parallel)
+    })?
+    .map_err(CoreError)?;
     let d = solve_dict(py, out.solve)?;
     d.set_item("stiffness", out.stiffness.into_pyarray(py))?;
     d.set_item("force", out.force.into_pyarray(py))?;
@@ -239,6 +249,12 @@ pub fn catenary_profile_batch<'py>(
         weight: weight.slice()?,
         ea: ea.slice()?,
     };
-    let out = run(py, None, || profile_batch(fx, fz, cols, npts, parallel))?.map_err(CoreError)?;
+    let out = run(
+        py,
+        None,
+        fx.len().saturating_mul(npts) >= LONG_CHEAP,
+        || profile_batch(fx, fz, cols, npts, parallel),
+    )?
+    .map_err(CoreError)?;
     Ok((out.points.into_pyarray(py), out.status.into_pyarray(py)))
 }

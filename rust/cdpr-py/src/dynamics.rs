@@ -2,8 +2,8 @@
 
 use crate::arrays::{output, Input};
 use crate::error::CoreError;
-use crate::run;
 use crate::statics::PyStatics;
+use crate::{run, LONG_CHEAP};
 use cdpr_core::dsm::{CountColumns, Damping, DsmModel};
 use num_complex::Complex64;
 use numpy::{PyArrayDyn, PyReadonlyArray1};
@@ -80,7 +80,10 @@ impl PyDsm {
     ) -> PyResult<CountArrays<'py>> {
         let w = Input::new("omegas", &omegas, &[None])?;
         let w = w.slice()?;
-        let counts = run(py, None, || self.inner.counts(w, fe, parallel))?.map_err(CoreError)?;
+        let counts = run(py, None, w.len() >= LONG_CHEAP, || {
+            self.inner.counts(w, fe, parallel)
+        })?
+        .map_err(CoreError)?;
         count_arrays(py, counts)
     }
 
@@ -95,7 +98,10 @@ impl PyDsm {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let w = Input::new("omegas", &omegas, &[None])?;
         let w = w.slice()?;
-        let out = run(py, None, || self.inner.undamped(w, fe, parallel))?.map_err(CoreError)?;
+        let out = run(py, None, w.len() >= LONG_CHEAP, || {
+            self.inner.undamped(w, fe, parallel)
+        })?
+        .map_err(CoreError)?;
         let n = self.inner.dsm.dof();
         output(py, out, &[w.len(), n, n])
     }
@@ -122,7 +128,7 @@ impl PyDsm {
             tension: damp_tension,
             viscous,
         };
-        let out = run(py, None, || {
+        let out = run(py, None, w.len() >= LONG_CHEAP, || {
             self.inner.damped(w, &damping, inverse, parallel)
         })?
         .map_err(CoreError)?;
@@ -147,7 +153,10 @@ impl PyDsm {
             tension: damp_tension,
             viscous,
         };
-        let (a, b) = run(py, None, || self.inner.slogdet(w, &damping, true))?.map_err(CoreError)?;
+        let (a, b) = run(py, None, w.len() >= LONG_CHEAP, || {
+            self.inner.slogdet(w, &damping, true)
+        })?
+        .map_err(CoreError)?;
         Ok((output(py, a, &[w.len()])?, output(py, b, &[w.len()])?))
     }
 
@@ -161,7 +170,10 @@ impl PyDsm {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let w = Input::new("omegas", &omegas, &[None])?;
         let w = w.slice()?;
-        let out = run(py, None, || self.inner.cable_blocks(w, fe))?.map_err(CoreError)?;
+        let out = run(py, None, w.len() >= LONG_CHEAP, || {
+            self.inner.cable_blocks(w, fe)
+        })?
+        .map_err(CoreError)?;
         output(py, out, &[w.len(), self.inner.dsm.cables.len(), 3, 3])
     }
 }

@@ -7,6 +7,7 @@
 //! `cables` (indices of the cables concerned) on every class.
 
 use cdpr_core::CdprError;
+use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -29,6 +30,7 @@ impl From<CoreError> for PyErr {
             CdprError::Slack { .. } => SlackCableError::new_err(msg),
             CdprError::Infeasible { .. } => InfeasiblePoseError::new_err(msg),
             CdprError::Degenerate { .. } => DegenerateConfigurationError::new_err(msg),
+            CdprError::Interrupted => PyKeyboardInterrupt::new_err(msg),
         };
         Python::attach(|py| {
             let set = || -> PyResult<()> {

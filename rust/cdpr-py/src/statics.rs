@@ -2,7 +2,7 @@
 
 use crate::arrays::{output, Input};
 use crate::error::CoreError;
-use crate::run;
+use crate::{run, LONG_STATICS};
 use cdpr_core::batch::{forward_batch, inverse_batch, StaticsColumns};
 use cdpr_core::robot::{Platform, Pose, Robot};
 use cdpr_core::state::{Load, Model, Statics};
@@ -202,7 +202,7 @@ pub fn inverse_statics<'py>(
     let (p, w, am) = (p.slice()?, w.slice()?, am.slice()?);
     let r = &robot.inner;
     let opts = options(max_iter, rtol);
-    let items = run(py, threads, || {
+    let items = run(py, threads, p.len() / 6 >= LONG_STATICS, || {
         inverse_batch(r, p, w, am, mdl, &opts, parallel)
     })?
     .map_err(CoreError)?;
@@ -281,7 +281,7 @@ pub fn forward_statics<'py>(
     let init = one_pose("initial_pose", &initial)?;
     let (l0, w, am) = (l0.slice()?, w.slice()?, am.slice()?);
     let opts = options(max_iter, rtol);
-    let items = run(py, threads, || {
+    let items = run(py, threads, w.len() / 6 >= LONG_STATICS, || {
         forward_batch(r, l0, w, am, &init, mdl, &opts, parallel)
     })?
     .map_err(CoreError)?;

@@ -3,8 +3,8 @@
 use crate::arrays::{output, Input};
 use crate::dynamics::{count_arrays, CountArrays};
 use crate::error::CoreError;
-use crate::run;
 use crate::statics::PyRobot;
+use crate::{run, LONG_CHEAP};
 use cdpr_core::state::Load;
 use cdpr_core::workspace::{sweep, Sweep, SweepOptions};
 use nalgebra::Vector6;
@@ -83,7 +83,10 @@ impl PySweep {
         let items = items.slice()?;
         let w = Input::new("omegas", &omegas, &[Some(items.len())])?;
         let w = w.slice()?;
-        let counts = run(py, None, || self.inner.counts(items, w, parallel))?.map_err(CoreError)?;
+        let counts = run(py, None, items.len() >= LONG_CHEAP, || {
+            self.inner.counts(items, w, parallel)
+        })?
+        .map_err(CoreError)?;
         count_arrays(py, counts)
     }
 }
@@ -117,6 +120,6 @@ pub fn workspace_sweep(
     };
     let p = Input::new("poses", &poses, &[None, Some(6)])?;
     let p = p.slice()?;
-    let inner = run(py, threads, || sweep(r, p, &opts, parallel))?.map_err(CoreError)?;
+    let inner = run(py, threads, true, || sweep(r, p, &opts, parallel))?.map_err(CoreError)?;
     Ok(PySweep { inner })
 }

@@ -2,7 +2,7 @@
 //! per item, NaN outputs for failed items, rayon-parallel, results independent of thread count.
 
 use super::{Cable, Solution, SolveOptions, SpatialCable, State};
-use crate::error::{CdprError, Status};
+use crate::error::{try_with_capacity, CdprError, Status};
 use crate::parallel::map_indexed;
 use nalgebra::Vector3;
 
@@ -86,7 +86,7 @@ pub fn solve_batch(
         cables
             .cable(i)
             .and_then(|c| super::solve(x[i], z[i], &c, opts))
-    });
+    })?;
     Ok(collect_solutions(items))
 }
 
@@ -123,22 +123,21 @@ pub fn state_batch(
     check_lengths(n, &[("fz", fz.len())])?;
     cables.check(n)?;
     let items = map_indexed(n, parallel, |i| {
-        cables.cable(i).and_then(|c| State::new(fx[i], fz[i], &c))
-    });
+        let s = cables.cable(i).and_then(|c| State::new(fx[i], fz[i], &c))?;
+        s.outputs().map(|o| (s, o))
+    })?;
     let mut out = StateColumns::default();
     for item in items {
         match item {
-            Ok(s) => {
-                let e = s.endpoint();
-                let c = s.flexibility();
-                let d = s.dendpoint_dl0();
+            Ok((s, o)) => {
+                let (e, c, d) = (o.endpoint, o.flexibility, o.dendpoint_dl0);
                 out.endpoint.extend_from_slice(&[e[0], e[1]]);
                 out.flexibility
                     .extend_from_slice(&[c[(0, 0)], c[(0, 1)], c[(1, 0)], c[(1, 1)]]);
                 out.dendpoint_dl0.extend_from_slice(&[d[0], d[1]]);
                 out.tension_platform.push(s.tau_b);
                 out.tension_exit.push(s.tau_a);
-                out.strained_length.push(s.strained_length());
+                out.strained_length.push(o.strained_length);
                 out.status.push(Status::Ok.code());
             }
             Err(e) => {
@@ -188,7 +187,7 @@ pub fn spatial_batch(
         let sc = SpatialCable::solve(&pa, &pb, &cable, opts)?;
         let k = sc.stiffness_world()?;
         Ok::<_, CdprError>((sc, k))
-    });
+    })?;
     let mut out = SpatialColumns::default();
     let mut sol = Vec::with_capacity(n);
     for item in items {
@@ -277,10 +276,12 @@ pub fn profile_batch(
             "need at least 2 points",
         ));
     }
+    let total = n.checked_mul(npts).and_then(|p| p.checked_mul(2));
+    let mut points = try_with_capacity::<f64>("n", total)?;
     let items = map_indexed(n, parallel, |i| {
         let c = cables.cable(i)?;
         let s = State::new(fx[i], fz[i], &c)?;
-        let mut pts = Vec::with_capacity(2 * npts);
+        let mut pts = try_with_capacity("n", Some(2 * npts))?;
         for k in 0..npts {
             let arc = if k + 1 == npts {
                 c.l0
@@ -292,19 +293,19 @@ pub fn profile_batch(
             pts.push(p[1]);
         }
         Ok::<_, CdprError>(pts)
-    });
-    let mut out = ProfileColumns::default();
+    })?;
+    let mut status = Vec::with_capacity(n);
     for item in items {
         match item {
             Ok(p) => {
-                out.points.extend(p);
-                out.status.push(Status::Ok.code());
+                points.extend(p);
+                status.push(Status::Ok.code());
             }
             Err(e) => {
-                out.points.extend(std::iter::repeat_n(f64::NAN, 2 * npts));
-                out.status.push(e.status().code());
+                points.extend(std::iter::repeat_n(f64::NAN, 2 * npts));
+                status.push(e.status().code());
             }
         }
     }
-    Ok(out)
+    Ok(ProfileColumns { points, status })
 }

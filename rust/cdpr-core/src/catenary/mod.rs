@@ -73,6 +73,19 @@ fn asinhc(t: f64) -> f64 {
     }
 }
 
+/// The outputs of a [`State`], checked finite by [`State::outputs`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StateOutputs {
+    /// End point `(x_B, z_B)` [m].
+    pub endpoint: Vector2<f64>,
+    /// Flexibility `∂(x_B, z_B)/∂(fx, fz)` [m/N].
+    pub flexibility: Matrix2<f64>,
+    /// End-point sensitivity to the unstrained length [-].
+    pub dendpoint_dl0: Vector2<f64>,
+    /// Strained arc length [m].
+    pub strained_length: f64,
+}
+
 /// Everything derived from the end force of one cable; the building block of the end point,
 /// the flexibility and the tensions. Construct with [`State::new`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -200,6 +213,34 @@ impl State {
     #[must_use]
     pub fn lateral_stiffness(&self) -> f64 {
         1.0 / (self.cable.l0 / self.cable.ea + self.p)
+    }
+
+    /// Every output of the state at once, checked finite: the end point, the flexibility, the
+    /// end-point sensitivity to `l0` and the strained length.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] naming `fx` when an output overflows `f64` (forces so large
+    /// against the cable's stiffness and weight that the end point is not representable).
+    pub fn outputs(&self) -> Result<StateOutputs, CdprError> {
+        let out = StateOutputs {
+            endpoint: self.endpoint(),
+            flexibility: self.flexibility(),
+            dendpoint_dl0: self.dendpoint_dl0(),
+            strained_length: self.strained_length(),
+        };
+        let finite = out.endpoint.iter().all(|v| v.is_finite())
+            && out.flexibility.iter().all(|v| v.is_finite())
+            && out.dendpoint_dl0.iter().all(|v| v.is_finite())
+            && out.strained_length.is_finite();
+        if finite {
+            Ok(out)
+        } else {
+            Err(CdprError::invalid(
+                "fx",
+                self.fx,
+                "the end force is so large that the cable's end point or length overflows",
+            ))
+        }
     }
 
     /// Strained (stretched) arc length of the cable [m].
