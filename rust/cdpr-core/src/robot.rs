@@ -7,6 +7,10 @@
 use crate::error::{check_finite, check_non_negative, check_positive, CdprError};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3, Vector6};
 
+/// Relative asymmetry of a platform inertia tolerated by [`Robot::new`] (rounding of a
+/// symmetric matrix written in a file).
+pub const INERTIA_SYMMETRY_RTOL: f64 = 1e-9;
+
 /// One cable of a robot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RobotCable {
@@ -96,6 +100,20 @@ impl Robot {
         check_vec("platform.center_of_mass", &platform.com)?;
         for v in platform.inertia.iter() {
             check_finite("platform.inertia", *v)?;
+        }
+        if platform.rigid {
+            // A rigid platform needs a symmetric positive definite inertia: a singular one has
+            // no rotational mass and no natural frequencies.
+            let i = &platform.inertia;
+            let scale = i.amax().max(f64::MIN_POSITIVE);
+            if (i - i.transpose()).amax() > INERTIA_SYMMETRY_RTOL * scale || i.cholesky().is_none()
+            {
+                return Err(CdprError::invalid(
+                    "platform.inertia",
+                    i.symmetric_eigenvalues().min(),
+                    "a rigid platform needs a symmetric positive definite inertia",
+                ));
+            }
         }
         check_non_negative("gravity", gravity)?;
         for c in &mut cables {
@@ -458,6 +476,42 @@ pub mod examples {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_rigid_platform_needs_a_positive_definite_inertia() {
+        let good = examples::r8(0.1);
+        let cables = good.cables().to_vec();
+        for inertia in [
+            Matrix3::zeros(),
+            Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 0.0)),
+            Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0)),
+            Matrix3::new(1.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        ] {
+            let platform = Platform {
+                inertia,
+                ..*good.platform()
+            };
+            let err = Robot::new(cables.clone(), platform, 9.81).unwrap_err();
+            assert!(
+                matches!(&err, CdprError::InvalidInput { field, .. } if field == "platform.inertia"),
+                "{err}"
+            );
+        }
+        // A point platform has no inertia to check.
+        let point = Platform {
+            rigid: false,
+            inertia: Matrix3::zeros(),
+            ..*good.platform()
+        };
+        let at_p: Vec<RobotCable> = cables
+            .iter()
+            .map(|c| RobotCable {
+                attachment: Vector3::zeros(),
+                ..*c
+            })
+            .collect();
+        assert!(Robot::new(at_p, point, 9.81).is_ok());
+    }
 
     #[test]
     fn exp_log_round_trip_small_and_large_angles() {
