@@ -28,6 +28,8 @@ from . import workspace
 from .catenary import profile
 from .dynamics import (
     AXIAL_WARNING_RATIO,
+    MAX_FREQUENCIES,
+    MAX_MODES,
     FrequencyResponse,
     Method,
     Modes,
@@ -50,6 +52,10 @@ from .statics import (
 from .workspace import SweepResult
 
 __all__ = [
+    "MAX_FREQUENCIES",
+    "MAX_FREQUENCY_HZ",
+    "MAX_MODES",
+    "MAX_WORKSPACE_POSES",
     "MODE_METHODS",
     "POSE_ERROR_CASES",
     "STIFFNESS_MODELS",
@@ -58,6 +64,7 @@ __all__ = [
     "WorkspaceMaps",
     "as_pose",
     "cable_profiles",
+    "check_limit",
     "default_frf_band",
     "default_workspace_box",
     "frf_data",
@@ -98,7 +105,78 @@ POSE_ERROR_CASES: tuple[tuple[StaticsModel, StaticsModel], ...] = (
 FRF_PEAK_PROMINENCE = 0.01
 """Prominence of the FRF peaks in decades of ``|H_jj|`` (:func:`scipy.signal.find_peaks`)."""
 
+MAX_FREQUENCY_HZ = 1e6
+"""Highest frequency [Hz] an FRF band or a mode search may reach (``--fmin``, ``--fmax``): far
+above the axial frequencies of any cable, where the DSM stops being valid anyway."""
+
+MAX_WORKSPACE_POSES = 1_000_000
+"""Default limit on the poses of one workspace grid of the CLI and the report (``--max-poses``
+raises it)."""
+
 _invalid = InvalidInputError.of
+
+
+def check_limit(option: str, value: object, limit_option: str, limit: int) -> int:
+    """A positive integer size from user input, at most ``limit``; checked before any work.
+
+    Parameters
+    ----------
+    option : str
+        Name of the option or argument in the error (e.g. ``"--n"``).
+    value : int
+        The size asked for.
+    limit_option : str
+        The option that raises the limit, named in the error (e.g. ``"--max-frequencies"``).
+    limit : int
+        Largest allowed size (a positive integer).
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    InvalidInputError
+        ``value`` is not a positive integer, or exceeds ``limit``; or ``limit`` is not a
+        positive integer.
+    """
+    limit = _check_positive(limit_option, limit)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise _invalid(option, f"expected a positive integer, got {value!r}")
+    v = int(value)
+    if v < 1:
+        raise _invalid(option, f"expected a positive integer, got {v}", float(v))
+    if v > limit:
+        raise _invalid(
+            option,
+            f"{v} is more than the limit of {limit} (raise it with {limit_option})",
+            float(v),
+        )
+    return v
+
+
+def _check_positive(name: str, value: object) -> int:
+    """A positive integer (a limit given by the caller)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise _invalid(name, f"expected a positive integer, got {value!r}")
+    if value < 1:
+        raise _invalid(name, f"expected a positive integer, got {value!r}", float(value))
+    return int(value)
+
+
+def _check_frequency(option: str, value: float | None) -> float | None:
+    """A band edge [Hz] from user input: finite, >= 0 and at most :data:`MAX_FREQUENCY_HZ`."""
+    if value is None:
+        return None
+    try:
+        v = float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise _invalid(option, f"expected a frequency [Hz], got {value!r}") from None
+    if not (np.isfinite(v) and 0 <= v <= MAX_FREQUENCY_HZ):
+        raise _invalid(
+            option, f"expected a frequency in [0, {MAX_FREQUENCY_HZ:g}] Hz, got {value!r}", v
+        )
+    return v
 
 
 # -- small helpers ----------------------------------------------------------------------------
@@ -277,11 +355,36 @@ def default_frf_band(robot: Robot, statics: StaticsResult) -> tuple[float, float
     return _frf_band(sg, dsm_core(robot, statics).cable_parameters())
 
 
-def _check_frf_options(robot: Robot, n: int, dof: int) -> None:
+def _check_frf_options(
+    robot: Robot,
+    n: int,
+    dof: int,
+    max_frequencies: int = MAX_FREQUENCIES,
+    fmin: float | None = None,
+    fmax: float | None = None,
+) -> tuple[float | None, float | None]:
+    """Check the FRF options before anything is solved or allocated; return ``fmin, fmax``."""
     if not 0 <= dof < robot.dof:
         raise InvalidInputError(f"--dof: expected 0..{robot.dof - 1} for {robot.name}, got {dof}")
-    if n < 3:
+    if isinstance(n, (int, np.integer)) and not isinstance(n, (bool, np.bool_)) and n < 3:
         raise InvalidInputError(f"--n: expected at least 3 frequencies, got {n}")
+    check_limit("--n", n, "--max-frequencies", max_frequencies)
+    return _check_frequency("--fmin", fmin), _check_frequency("--fmax", fmax)
+
+
+def _check_modes_options(
+    n_modes: int | None, fmax: float | None, max_modes: int
+) -> tuple[int | None, float | None]:
+    """Check the mode options before anything is solved; return ``n_modes, fmax``."""
+    if n_modes is not None:
+        n_modes = check_limit("n_modes", n_modes, "--max-modes", max_modes)
+    else:
+        _check_positive("--max-modes", max_modes)
+    if fmax is not None:
+        fmax = _check_frequency("fmax", fmax)
+        if fmax == 0:
+            raise _invalid("fmax", "expected a frequency > 0 Hz, got 0.0", 0.0)
+    return n_modes, fmax
 
 
 def _modes_record(md: Modes) -> dict[str, Any]:
@@ -315,7 +418,7 @@ class PoseAnalysis:
     robot: Robot
     pose: Pose
     catenary: StaticsResult
-    _modes: dict[tuple[str, int | None, float | None], Modes] = field(
+    _modes: dict[tuple[str, int | None, float | None, int], Modes] = field(
         default_factory=dict, init=False, repr=False
     )
 
@@ -460,7 +563,12 @@ class PoseAnalysis:
     # -- natural frequencies ------------------------------------------------------------------
 
     def modes(
-        self, method: Method = "dsm", *, n_modes: int | None = None, fmax: float | None = None
+        self,
+        method: Method = "dsm",
+        *,
+        n_modes: int | None = None,
+        fmax: float | None = None,
+        max_modes: int = MAX_MODES,
     ) -> Modes:
         """Natural frequencies of one method at the catenary solution (computed once each).
 
@@ -471,20 +579,33 @@ class PoseAnalysis:
             Lowest modes (default as in :func:`cdpr_fast.dynamics.natural_frequencies`).
         fmax : float, optional
             Only modes below this frequency [Hz].
+        max_modes : int, optional
+            Most modes of the search (see :func:`cdpr_fast.dynamics.natural_frequencies`).
 
         Returns
         -------
         Modes
             Frequencies [Hz] with their labels (one per frequency) and multiplicities.
         """
-        key = (str(method), n_modes, fmax)
+        key = (str(method), n_modes, fmax, max_modes)
         if key not in self._modes:
             self._modes[key] = natural_frequencies(
-                self.robot, self.catenary, method=method, n_modes=n_modes, fmax=fmax
+                self.robot,
+                self.catenary,
+                method=method,
+                n_modes=n_modes,
+                fmax=fmax,
+                max_modes=max_modes,
             )
         return self._modes[key]
 
-    def modes_table(self, *, n_modes: int | None = 12, fmax: float | None = None) -> dict[str, Any]:
+    def modes_table(
+        self,
+        *,
+        n_modes: int | None = 12,
+        fmax: float | None = None,
+        max_modes: int = MAX_MODES,
+    ) -> dict[str, Any]:
         """Natural frequencies by :data:`MODE_METHODS` (the data behind ``cdpr-fast modes``).
 
         Parameters
@@ -492,21 +613,28 @@ class PoseAnalysis:
         n_modes : int, optional
             Lowest modes of each method (the static-stiffness methods have at most ``dof``).
         fmax : float, optional
-            Only modes below this frequency [Hz].
+            Only modes below this frequency [Hz] (at most :data:`MAX_FREQUENCY_HZ`).
+        max_modes : int, optional
+            Most DSM modes: a larger ``n_modes``, or more modes below ``fmax``, is an error
+            before the search.
 
         Returns
         -------
         dict
             ``methods[method]`` with ``frequencies`` [Hz], ``multiplicity``, ``labels`` (one
-            per frequency) and ``cable_energy_share``.
+            per frequency) and ``cable_energy_share``; empty lists when no mode lies below
+            ``fmax``.
         """
+        n_modes, fmax = _check_modes_options(n_modes, fmax, max_modes)
         return {
             "robot": self.robot.name,
             "pose": self.pose.as_array(),
             "n_modes": n_modes,
             "fmax": fmax,
             "methods": {
-                method: _modes_record(self.modes(method, n_modes=n_modes, fmax=fmax))
+                method: _modes_record(
+                    self.modes(method, n_modes=n_modes, fmax=fmax, max_modes=max_modes)
+                )
                 for method in MODE_METHODS
             },
         }
@@ -518,7 +646,13 @@ class PoseAnalysis:
         """Default FRF band ``(fmin, fmax)`` [Hz] (see :func:`default_frf_band`)."""
         return _frf_band(self.modes("spring-geometric"), self.cable_parameters)
 
-    def frf(self, frequencies: ArrayLike, *, damping: float = 0.01) -> FrequencyResponse:
+    def frf(
+        self,
+        frequencies: ArrayLike,
+        *,
+        damping: float = 0.01,
+        max_frequencies: int = MAX_FREQUENCIES,
+    ) -> FrequencyResponse:
         """Receptance of the DSM model at the catenary solution.
 
         Parameters
@@ -527,13 +661,21 @@ class PoseAnalysis:
             [Hz], >= 0.
         damping : float, optional
             Loss factor of the cables.
+        max_frequencies : int, optional
+            Most frequencies (see :func:`cdpr_fast.dynamics.frequency_response`).
 
         Returns
         -------
         FrequencyResponse
             ``receptance`` (n, dof, dof) [m/N, rad/(N m)].
         """
-        return frequency_response(self.robot, self.catenary, frequencies, damping=damping)
+        return frequency_response(
+            self.robot,
+            self.catenary,
+            frequencies,
+            damping=damping,
+            max_frequencies=max_frequencies,
+        )
 
     def frf_table(
         self,
@@ -543,6 +685,7 @@ class PoseAnalysis:
         n: int = 4000,
         dof: int = 2,
         damping: float = 0.01,
+        max_frequencies: int = MAX_FREQUENCIES,
     ) -> dict[str, Any]:
         """Direct receptance ``H_jj`` and its peaks (the data behind ``cdpr-fast frf``).
 
@@ -555,13 +698,13 @@ class PoseAnalysis:
         """
         from scipy.signal import find_peaks
 
-        _check_frf_options(self.robot, n, dof)
+        fmin, fmax = _check_frf_options(self.robot, n, dof, max_frequencies, fmin, fmax)
         lo, hi = self.frf_band
         lo = lo if fmin is None else fmin
         hi = hi if fmax is None else fmax
         if not (np.isfinite(lo) and np.isfinite(hi) and 0 <= lo < hi):
             raise InvalidInputError(f"--fmin/--fmax: expected 0 <= fmin < fmax, got {lo}, {hi}")
-        frf = self.frf(np.linspace(lo, hi, n), damping=damping)
+        frf = self.frf(np.linspace(lo, hi, n), damping=damping, max_frequencies=max_frequencies)
         h = frf.receptance[:, dof, dof]
         mag = np.abs(h)
         peaks, _ = find_peaks(np.log10(mag), prominence=FRF_PEAK_PROMINENCE)
@@ -592,7 +735,12 @@ def stiffness_data(robot: Robot, pose: Pose) -> dict[str, Any]:
 
 
 def modes_data(
-    robot: Robot, pose: Pose, *, n_modes: int | None = 12, fmax: float | None = None
+    robot: Robot,
+    pose: Pose,
+    *,
+    n_modes: int | None = 12,
+    fmax: float | None = None,
+    max_modes: int = MAX_MODES,
 ) -> dict[str, Any]:
     """Natural frequencies by the four methods (the data behind ``cdpr-fast modes``).
 
@@ -603,15 +751,27 @@ def modes_data(
     n_modes : int, optional
         Lowest modes of each method (the static-stiffness methods have at most ``dof``).
     fmax : float, optional
-        Only modes below this frequency [Hz].
+        Only modes below this frequency [Hz] (at most :data:`MAX_FREQUENCY_HZ`).
+    max_modes : int, optional
+        Most DSM modes (default :data:`cdpr_fast.dynamics.MAX_MODES`, ``--max-modes``).
 
     Returns
     -------
     dict
         ``methods[method]`` with ``frequencies`` [Hz], ``multiplicity``, ``labels`` (one per
-        frequency) and ``cable_energy_share``.
+        frequency) and ``cable_energy_share``; empty lists when no mode lies below ``fmax``.
+
+    Raises
+    ------
+    InvalidInputError
+        ``n_modes`` not a positive integer or above ``max_modes``, ``fmax`` not in
+        ``(0, MAX_FREQUENCY_HZ]`` (checked before the statics are solved), or more than
+        ``max_modes`` DSM modes below ``fmax``.
     """
-    return PoseAnalysis.solve(robot, pose).modes_table(n_modes=n_modes, fmax=fmax)
+    _check_modes_options(n_modes, fmax, max_modes)  # before the solve
+    return PoseAnalysis.solve(robot, pose).modes_table(
+        n_modes=n_modes, fmax=fmax, max_modes=max_modes
+    )
 
 
 def frf_data(
@@ -623,6 +783,7 @@ def frf_data(
     n: int = 4000,
     dof: int = 2,
     damping: float = 0.01,
+    max_frequencies: int = MAX_FREQUENCIES,
 ) -> dict[str, Any]:
     """Direct receptance ``H_jj`` of the DSM model and its peaks (behind ``cdpr-fast frf``).
 
@@ -631,23 +792,33 @@ def frf_data(
     robot : Robot
     pose : Pose
     fmin, fmax : float, optional
-        Band [Hz] (default :func:`default_frf_band`).
+        Band [Hz] (default :func:`default_frf_band`), within ``[0, MAX_FREQUENCY_HZ]``.
     n : int, optional
-        Number of frequencies, evenly spaced.
+        Number of frequencies, evenly spaced: at least 3, at most ``max_frequencies``.
     dof : int, optional
         Degree of freedom j (0, 1, 2 = x, y, z; 3, 4, 5 = rotations).
     damping : float, optional
         Loss factor of the cables.
+    max_frequencies : int, optional
+        Most frequencies (default :data:`cdpr_fast.dynamics.MAX_FREQUENCIES`, 10⁶;
+        ``--max-frequencies``), checked before anything is solved or allocated.
 
     Returns
     -------
     dict
         ``frequencies`` (n,) [Hz], ``receptance`` (``real``, ``imag``) and ``magnitude`` (n,)
-        of ``H_jj`` [m/N or rad/(N m)], ``peak_frequencies`` [Hz] and ``peak_magnitudes``.
+        of ``H_jj`` [m/N or rad/(N m)], ``peak_frequencies`` [Hz] and ``peak_magnitudes``
+        (empty when no peak lies in the band).
+
+    Raises
+    ------
+    InvalidInputError
+        A bad ``dof``, ``n`` (or above ``max_frequencies``), or band; the message names the
+        option of ``cdpr-fast frf``.
     """
-    _check_frf_options(robot, n, dof)  # before the solve
+    _check_frf_options(robot, n, dof, max_frequencies, fmin, fmax)  # before the solve
     return PoseAnalysis.solve(robot, pose).frf_table(
-        fmin=fmin, fmax=fmax, n=n, dof=dof, damping=damping
+        fmin=fmin, fmax=fmax, n=n, dof=dof, damping=damping, max_frequencies=max_frequencies
     )
 
 
@@ -691,6 +862,7 @@ def workspace_data(
     quantities: Sequence[str] | None = None,
     load: Any = None,
     progress: ProgressCallback | None = None,
+    max_poses: int = MAX_WORKSPACE_POSES,
 ) -> tuple[dict[str, Any], SweepResult]:
     """Sweep a grid of poses (behind ``cdpr-fast workspace``).
 
@@ -709,6 +881,9 @@ def workspace_data(
         Passed to :func:`cdpr_fast.workspace.sweep`.
     progress : callable (done, total), optional
         Called by the sweep after each chunk of poses; None is silent.
+    max_poses : int, optional
+        Most poses of the grid (default :data:`MAX_WORKSPACE_POSES`, 10⁶; ``--max-poses``),
+        checked before anything is allocated.
 
     Returns
     -------
@@ -716,12 +891,35 @@ def workspace_data(
         Summary (per scalar quantity: count of finite values, min, median, max; status
         counts) with the arrays (``poses`` (N, 6), ``status`` (N,), ``data``), and the sweep
         result itself.
+
+    Raises
+    ------
+    InvalidInputError
+        A bad axis or ``n``, or a grid of more than ``max_poses`` poses (the message names
+        the options of ``cdpr-fast workspace``).
     """
+    n = check_limit("--n", n, "--max-poses", max_poses)
     bx, by = default_workspace_box(robot)
     gx = (bx[0], bx[1], n) if x is None else x
     gy = (by[0], by[1], n) if y is None else y
     gz = float(pose.position[2]) if z is None else z
-    poses = workspace.grid(robot, x=gx, y=gy, z=gz, rotation=tuple(float(v) for v in pose.rotation))
+    counts = [_axis_points(spec) for spec in (gx, gy, gz)]
+    total = counts[0] * counts[1] * counts[2]
+    if total > max_poses:
+        raise _invalid(
+            "--x/--y/--z/--n",
+            f"a grid of {counts[0]} × {counts[1]} × {counts[2]} = {total} poses is more than "
+            f"the limit of {max_poses} (raise it with --max-poses)",
+            float(total),
+        )
+    poses = workspace.grid(
+        robot,
+        x=gx,
+        y=gy,
+        z=gz,
+        rotation=tuple(float(v) for v in pose.rotation),
+        max_poses=max_poses,
+    )
     kwargs: dict[str, Any] = {"parallel": True, "progress": progress or None}
     if quantities is not None:
         kwargs["quantities"] = tuple(quantities)
@@ -754,6 +952,22 @@ def workspace_data(
         "data": {k: np.asarray(v) for k, v in res.data.items()},
     }
     return d, res
+
+
+def _axis_points(spec: Any) -> int:
+    """Points along one grid axis: 1 for a value, ``n`` of ``(lo, hi, n)``.
+
+    A malformed axis counts 1: :func:`cdpr_fast.workspace.grid` names its error.
+    """
+    if np.ndim(spec) == 0:
+        return 1
+    try:
+        _, _, n = spec
+    except (TypeError, ValueError):
+        return 1
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 1:
+        return 1
+    return int(n)
 
 
 @dataclass(frozen=True)

@@ -1,9 +1,19 @@
 """Command-line interface ``cdpr-fast``.
 
 Each subcommand reads a robot TOML file, takes ``--pose x y z [rx ry rz]`` (default: the file's
-``home_pose``), prints a readable table, or JSON with ``--json``. Errors are one line on stderr
-and exit code 2; warnings of the analyses are one line each on stderr. Long work (``workspace``,
-``report``) shows a progress bar (tqdm) on stderr when it is a terminal.
+``home_pose``; negative values are fine: ``--pose -0.1 0 1``), prints a readable table, or JSON
+with ``--json``. Errors are one line on stderr and exit code 2; warnings of the analyses are one
+line each on stderr. Long work (``workspace``, ``report``) shows a progress bar (tqdm) on stderr
+when it is a terminal. Ctrl-C prints ``cdpr-fast: interrupted`` and exits with code 130 (a report
+interrupted midway leaves its directory as it was); a closed output pipe (``| head``) ends the
+command quietly with code 0.
+
+Sizes from the command line are limited, checked before anything is computed: at most
+:data:`~cdpr_fast.analysis.MAX_WORKSPACE_POSES` (10⁶) poses per workspace grid
+(``--max-poses`` raises it), :data:`~cdpr_fast.dynamics.MAX_FREQUENCIES` (10⁶) FRF frequencies
+(``--max-frequencies``), :data:`~cdpr_fast.dynamics.MAX_MODES` (10⁴) DSM modes
+(``--max-modes``); frequencies at most :data:`~cdpr_fast.analysis.MAX_FREQUENCY_HZ` (10⁶ Hz) and
+grid coordinates within ±:data:`~cdpr_fast.workspace.MAX_COORDINATE` (10⁶ m).
 
 Subcommands: ``statics``, ``stiffness``, ``modes``, ``frf``, ``workspace``, ``report``.
 
@@ -16,6 +26,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
+import re
 import sys
 import time
 import warnings
@@ -28,9 +41,14 @@ import numpy as np
 
 from . import __version__
 from .analysis import (
+    MAX_FREQUENCIES,
+    MAX_FREQUENCY_HZ,
+    MAX_MODES,
+    MAX_WORKSPACE_POSES,
     MODE_METHODS,
     STIFFNESS_MODELS,
     ProgressCallback,
+    check_limit,
     default_frf_band,
     default_workspace_box,
     frf_data,
@@ -42,11 +60,13 @@ from .analysis import (
 )
 from .errors import CdprError, InvalidInputError
 from .pose import Pose
-from .report import write_report
+from .report import report_files, write_report
 from .robot import Robot
+from .workspace import MAX_COORDINATE
 
 __all__ = [
     "COMMANDS",
+    "EXIT_INTERRUPTED",
     "MODE_METHODS",
     "build_parser",
     "default_frf_band",
@@ -59,6 +79,10 @@ __all__ = [
     "stiffness_data",
     "workspace_data",
 ]
+
+
+EXIT_INTERRUPTED = 130
+"""Exit code after Ctrl-C (128 + SIGINT, as shells report it)."""
 
 
 @contextmanager
@@ -125,7 +149,7 @@ def _pose(robot: Robot, values: Sequence[float] | None) -> Pose:
 
 def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]], floatfmt: str = ".6g") -> str:
     cells = [[f"{c:{floatfmt}}" if isinstance(c, float) else str(c) for c in r] for r in rows]
-    widths = [max(len(h), *(len(r[i]) for r in cells)) for i, h in enumerate(headers)]
+    widths = [max([len(h), *(len(r[i]) for r in cells)]) for i, h in enumerate(headers)]
     line = "  ".join(h.rjust(w) for h, w in zip(headers, widths, strict=True))
     body = ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells]
     return "\n".join([line, "-" * len(line), *body])
@@ -196,7 +220,7 @@ def _cmd_modes(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict
     n_modes = args.n_modes
     if n_modes is None and args.fmax is None:
         n_modes = 12
-    d = modes_data(robot, pose, n_modes=n_modes, fmax=args.fmax)
+    d = modes_data(robot, pose, n_modes=n_modes, fmax=args.fmax, max_modes=args.max_modes)
     ms = d["methods"]
     rows_n = max(len(ms[m]["frequencies"]) for m in MODE_METHODS)
     rows = []
@@ -217,7 +241,11 @@ def _cmd_modes(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict
     n_cable = sum(lab == "cable" for lab in labels)
     plat = [i for i, lab in enumerate(labels) if lab == "platform"]
     summary = f"DSM: {n_cable} of {len(labels)} listed modes are cable modes"
-    if plat:
+    if rows_n == 0:
+        summary = f"no natural frequency of any method lies below --fmax {args.fmax:g} Hz"
+    elif not labels:
+        summary = f"DSM: no natural frequency lies below --fmax {args.fmax:g} Hz"
+    elif plat:
         summary += (
             f"; first platform mode #{plat[0] + 1} at "
             f"{float(ms['dsm']['frequencies'][plat[0]]):.6g} Hz"
@@ -232,8 +260,30 @@ def _cmd_modes(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict
 
 
 def _opts_modes(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--n-modes", type=int, default=None, help="lowest modes per method (default 12)")
-    p.add_argument("--fmax", type=float, default=None, help="only modes below FMAX [Hz]")
+    p.add_argument(
+        "--n-modes",
+        type=int,
+        default=None,
+        help="lowest modes per method (default 12; at most --max-modes)",
+    )
+    p.add_argument(
+        "--fmax",
+        type=float,
+        default=None,
+        help=f"only modes below FMAX [Hz] (at most {MAX_FREQUENCY_HZ:g} Hz)",
+    )
+    _opt_max_modes(p)
+
+
+def _opt_max_modes(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--max-modes",
+        type=int,
+        default=MAX_MODES,
+        metavar="N",
+        help=f"most DSM modes of one search (default {MAX_MODES}): a larger --n-modes, or more "
+        "modes below --fmax, is refused before the search",
+    )
 
 
 # -- frf --------------------------------------------------------------------------------------
@@ -248,6 +298,7 @@ def _cmd_frf(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[s
         n=args.n,
         dof=args.dof,
         damping=args.damping,
+        max_frequencies=args.max_frequencies,
     )
     name = ["x", "y", "z", "rx", "ry", "rz"][d["dof"]]
     unit = "m/N" if d["dof"] < 3 else "rad/(N m)"
@@ -262,6 +313,8 @@ def _cmd_frf(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[s
         f"{np.round(pose.as_array(), 6).tolist()}\n"
         + _table(["#", "frequency [Hz]", f"|H| [{unit}]"], rows, ".5g")
     )
+    if not rows:
+        text += f"\nno peak of |H_{name}{name}| lies in the band"
     return d, text
 
 
@@ -272,9 +325,22 @@ def _opts_frf(p: argparse.ArgumentParser) -> None:
         type=float,
         default=None,
         help="highest frequency [Hz] (default: 1.2 x the highest spring-geometric mode, "
-        "at most 20 %% of the lowest axial cable frequency)",
+        f"at most 20 %% of the lowest axial cable frequency; at most {MAX_FREQUENCY_HZ:g} Hz)",
     )
-    p.add_argument("--n", type=int, default=4000, help="number of frequencies (default 4000)")
+    p.add_argument(
+        "--n",
+        type=int,
+        default=4000,
+        help="number of frequencies (default 4000; at most --max-frequencies)",
+    )
+    p.add_argument(
+        "--max-frequencies",
+        type=int,
+        default=MAX_FREQUENCIES,
+        metavar="N",
+        help=f"most frequencies of --n (default {MAX_FREQUENCIES}; each costs dof² complex "
+        "numbers, 576 bytes at 6 DOF)",
+    )
     p.add_argument(
         "--dof", type=int, default=2, help="degree of freedom 0..5 = x y z rx ry rz (default 2)"
     )
@@ -284,14 +350,44 @@ def _opts_frf(p: argparse.ArgumentParser) -> None:
 # -- workspace --------------------------------------------------------------------------------
 
 
-def _axis_range(name: str, values: Sequence[float] | None, default: Any) -> Any:
+def _coordinate(option: str, value: float) -> float:
+    if not math.isfinite(value):
+        raise InvalidInputError.of(option, f"expected finite coordinates [m], got {value}")
+    if abs(value) > MAX_COORDINATE:
+        raise InvalidInputError.of(
+            option, f"expected coordinates within ±{MAX_COORDINATE:g} m, got {value:g}", value
+        )
+    return float(value)
+
+
+def _axis_range(
+    name: str, values: Sequence[float] | None, default: Any, max_poses: int = MAX_WORKSPACE_POSES
+) -> Any:
+    """One grid axis from ``--x``, ``--y`` or ``--z``: a value or ``(lo, hi, n)``, checked."""
+    option = f"--{name}"
     if values is None:
         return default
     if len(values) == 1:
-        return float(values[0])
-    if len(values) != 3 or values[2] != int(values[2]) or values[2] < 1:
-        raise InvalidInputError(f"--{name}: expected LO HI N (N a positive integer) or one value")
-    return (float(values[0]), float(values[1]), int(values[2]))
+        return _coordinate(option, values[0])
+    if len(values) != 3:
+        raise InvalidInputError.of(
+            option,
+            f"expected LO HI N (N a positive integer) or one value, got {len(values)} numbers",
+        )
+    lo, hi = _coordinate(option, values[0]), _coordinate(option, values[1])
+    n = values[2]
+    if not (math.isfinite(n) and n == int(n) and n >= 1):
+        raise InvalidInputError.of(
+            option, f"the number of points N must be a positive integer, got {n:g}", n
+        )
+    if n > max_poses:
+        raise InvalidInputError.of(
+            option,
+            f"N = {n:g} points is more than the limit of {max_poses} poses (raise it with "
+            "--max-poses)",
+            n,
+        )
+    return (lo, hi, int(n))
 
 
 def _cmd_workspace(
@@ -305,19 +401,19 @@ def _cmd_workspace(
                 f"{len(args.load)} numbers"
             )
         load = float(args.load[0]) if len(args.load) == 1 else list(args.load)
-    if args.n < 1:
-        raise InvalidInputError(f"--n: expected a positive integer, got {args.n}")
+    max_poses = check_limit("--max-poses", args.max_poses, "--max-poses", sys.maxsize)
+    check_limit("--n", args.n, "--max-poses", max_poses)
+    axes = {ax: _axis_range(ax, getattr(args, ax), None, max_poses) for ax in ("x", "y", "z")}
     with progress_bar("sweep", unit="chunk") as progress:
         d, _ = workspace_data(
             robot,
             pose,
-            x=_axis_range("x", args.x, None),
-            y=_axis_range("y", args.y, None),
-            z=_axis_range("z", args.z, None),
+            **axes,
             n=args.n,
             quantities=args.quantities,
             load=load,
             progress=progress,
+            max_poses=max_poses,
         )
     rows = [
         [name, s["finite"], s["min"], s["median"], s["max"]] for name, s in d["summary"].items()
@@ -343,6 +439,7 @@ def _opts_workspace(p: argparse.ArgumentParser) -> None:
         "--z", type=float, nargs="+", metavar="V", help="LO HI N or one value (default: pose z)"
     )
     p.add_argument("--n", type=int, default=9, help="points per default axis (default 9)")
+    _opt_max_poses(p, "the grid")
     p.add_argument(
         "--quantities",
         nargs="+",
@@ -360,12 +457,34 @@ def _opts_workspace(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _opt_max_poses(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument(
+        "--max-poses",
+        type=int,
+        default=MAX_WORKSPACE_POSES,
+        metavar="N",
+        help=f"most poses of {what} (default {MAX_WORKSPACE_POSES}), checked before the "
+        f"sweep; coordinates lie within ±{MAX_COORDINATE:g} m",
+    )
+
+
 # -- report -----------------------------------------------------------------------------------
 
 
 def _cmd_report(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     t0 = time.perf_counter()
     shape = None if args.no_workspace else tuple(args.workspace_shape)
+    max_poses = check_limit("--max-poses", args.max_poses, "--max-poses", sys.maxsize)
+    if shape is not None:
+        nx, ny = (check_limit("--workspace-shape", v, "--max-poses", max_poses) for v in shape)
+        if nx * ny > max_poses:
+            raise InvalidInputError.of(
+                "--workspace-shape",
+                f"{nx} × {ny} = {nx * ny} poses is more than the limit of {max_poses} (raise it "
+                "with --max-poses)",
+                float(nx * ny),
+            )
+    check_limit("--n-modes", args.n_modes, "--max-modes", args.max_modes)
     with progress_bar(f"report {robot.name}") as progress:
         index = write_report(
             robot,
@@ -375,15 +494,22 @@ def _cmd_report(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dic
             n_modes=args.n_modes,
             workspace_shape=shape,
             progress=progress,
+            max_modes=args.max_modes,
         )
     seconds = time.perf_counter() - t0
-    files = sorted(p.name for p in index.parent.iterdir() if p.is_file())
+    files = report_files(index.parent)
     d = {"robot": robot.name, "index": str(index), "files": files, "seconds": seconds}
     return d, f"{robot.name}: wrote {index} ({len(files)} files) in {seconds:.1f} s"
 
 
 def _opts_report(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out", type=Path, required=True, help="output directory (created)")
+    p.add_argument(
+        "--out",
+        type=Path,
+        required=True,
+        help="output directory (created; the files of an earlier report there are replaced "
+        "only once the new one is complete, other files are left alone)",
+    )
     p.add_argument(
         "--loads",
         type=float,
@@ -391,7 +517,10 @@ def _opts_report(p: argparse.ArgumentParser) -> None:
         metavar="KG",
         help="added masses of the pose-error curves [kg] (default: 0 to half the platform mass)",
     )
-    p.add_argument("--n-modes", type=int, default=12, help="lowest DSM modes listed (12)")
+    p.add_argument(
+        "--n-modes", type=int, default=12, help="lowest DSM modes listed (12; at most --max-modes)"
+    )
+    _opt_max_modes(p)
     p.add_argument(
         "--workspace-shape",
         type=int,
@@ -401,6 +530,7 @@ def _opts_report(p: argparse.ArgumentParser) -> None:
         help="grid of the workspace maps (default 9 9)",
     )
     p.add_argument("--no-workspace", action="store_true", help="skip the workspace maps")
+    _opt_max_poses(p, "the workspace maps (NX x NY)")
 
 
 # -- the parser -------------------------------------------------------------------------------
@@ -425,8 +555,25 @@ OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
 """Extra options of each subcommand (on top of ``robot``, ``--pose`` and ``--json``)."""
 
 
+_NEGATIVE_NUMBER = re.compile(
+    r"^-(?:(?:\d+\.?\d*|\.\d+)(?:e[+-]?\d+)?|inf|infinity|nan)$", re.IGNORECASE
+)
+"""What argparse must take as a negative number (a value), not an option: every negative
+``float`` literal (``-1e-1``, ``-5.``, ``-inf``), not only ``-1`` and ``-0.5``."""
+
+
 class _Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line on stderr (exit code 2)."""
+    """An argument parser whose errors are one line on stderr (exit code 2).
+
+    Negative numbers of any float spelling are values (``--pose -1e-1 0 1``): no option of
+    ``cdpr-fast`` looks like a negative number.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        # argparse's own pattern knows only "-1" and "-0.5"; it is read by parse_args to tell
+        # an option from a negative value (the same attribute in Python 3.10 to 3.13).
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message.splitlines()[0]} (see --help)\n")
@@ -462,8 +609,25 @@ def _one_line(text: str) -> str:
     return lines[0] if lines else ""
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit code (0 ok, 2 on any error)."""
+def _stdout_to_devnull() -> None:
+    """Point the process's stdout at the null device (after the reader of a pipe has gone).
+
+    Python flushes ``sys.stdout`` at exit; into a closed pipe that would print "Exception
+    ignored ... BrokenPipeError". Nothing to do when stdout is no file descriptor (a test's
+    capture).
+    """
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, fd)
+    finally:
+        os.close(devnull)
+
+
+def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -472,8 +636,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             robot = Robot.from_toml(args.robot)
             pose = _pose(robot, args.pose)
             data, text = COMMANDS[args.command][1](robot, pose, args)
+            out = json.dumps(jsonable(data), indent=1) if args.json else text
     except (CdprError, OSError) as exc:
         print(_one_line(f"cdpr-fast {args.command}: error: {exc}"), file=sys.stderr)
+        return 2
+    except MemoryError:
+        print(f"cdpr-fast {args.command}: error: out of memory", file=sys.stderr)
         return 2
     seen: set[str] = set()
     for w in caught:
@@ -481,11 +649,34 @@ def main(argv: Sequence[str] | None = None) -> int:
         if msg not in seen:
             seen.add(msg)
             print(msg, file=sys.stderr)
-    if args.json:
-        print(json.dumps(jsonable(data), indent=1))
-    else:
-        print(text)
+    print(out)
+    sys.stdout.flush()  # a closed pipe shows here, not at exit
     return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the exit code.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 on success, also when the reader of stdout went away (``cdpr-fast ... | head``);
+        2 on an error (one line on stderr; argparse errors exit with 2 too);
+        :data:`EXIT_INTERRUPTED` (130) on Ctrl-C (``cdpr-fast: interrupted`` on stderr).
+    """
+    try:
+        return _run(argv)
+    except KeyboardInterrupt:
+        print("cdpr-fast: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        _stdout_to_devnull()
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -6,6 +6,14 @@ numbers as ``report.json``. The page is self-contained: inline CSS, no scripts, 
 it references only the files written next to it. No physics is computed here: the numbers come
 from :mod:`cdpr_fast.analysis` (one :class:`~cdpr_fast.analysis.PoseAnalysis`, so each inverse
 statics is solved once), this module renders them.
+
+A report is written whole or not at all. Its files are written into a temporary directory beside
+the target (same parent, same file system) and moved into place only once complete: a new target
+directory is the temporary one renamed; in an existing one, the files of the previous report
+(listed in the hidden manifest :data:`MANIFEST`, and any of :data:`REPORT_FILES`) are replaced
+or removed, ``index.html`` last, while other files are left alone. An error or ``Ctrl-C`` before
+that removes the temporary directory and leaves the target as it was; ``Ctrl-C`` during the
+move itself (milliseconds) is held until the move is done.
 """
 
 from __future__ import annotations
@@ -13,9 +21,15 @@ from __future__ import annotations
 import datetime as _dt
 import html
 import json
+import os
+import secrets
+import shutil
+import signal
+import threading
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -24,12 +38,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import __version__
 from .analysis import (
+    MAX_MODES,
     MODE_METHODS,
     STIFFNESS_MODELS,
     PoseAnalysis,
     ProgressCallback,
     WorkspaceMaps,
     as_pose,
+    check_limit,
     jsonable,
     pose_error_masses,
     status_counts,
@@ -52,11 +68,29 @@ from .workspace import SweepResult
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["write_report"]
+__all__ = ["MANIFEST", "REPORT_FILES", "report_files", "write_report"]
 
 FloatArray = NDArray[np.float64]
 
 DPI = 110
+
+MANIFEST = ".cdpr_fast_report.json"
+"""Hidden file of a report directory listing the files of its last complete report."""
+
+REPORT_FILES = (
+    "index.html",
+    "report.json",
+    "robot.png",
+    "pose_error.png",
+    "frequencies.png",
+    "frf.png",
+    "workspace_frequency.png",
+    "workspace_pose_error.png",
+)
+"""Every file a report may write (besides :data:`MANIFEST`); a re-run replaces or removes these
+(and those its manifest lists), never other files."""
+
+_REPORT_SUFFIXES = (".html", ".json", ".png")
 
 CSS = """
 body { font-family: system-ui, -apple-system, "Segoe UI", Helvetica, Arial, sans-serif;
@@ -221,6 +255,212 @@ def _callback(progress: ProgressCallback | None) -> ProgressCallback | None:
     return progress
 
 
+# -- writing the files: whole reports only ------------------------------------------------------
+
+
+def _out_dir(out_dir: object) -> Path:
+    """``out_dir`` as a path: a non-empty str or path-like, not an existing non-directory."""
+    try:
+        text = os.fspath(out_dir)  # type: ignore[call-overload]
+    except TypeError:
+        text = None
+    if not isinstance(text, str) or not text:
+        raise _invalid(
+            "out_dir", f"expected a directory path (str or os.PathLike), got {out_dir!r}"
+        )
+    out = Path(text)
+    if out.exists() and not out.is_dir():
+        raise _invalid("out_dir", f"{text!r} exists and is not a directory")
+    return out
+
+
+def _is_report_name(name: object) -> bool:
+    """A plain file name a report may have written (no directory part, a report suffix)."""
+    return (
+        isinstance(name, str)
+        and name not in ("", ".", "..", MANIFEST)
+        and "/" not in name
+        and "\\" not in name
+        and name.endswith(_REPORT_SUFFIXES)
+    )
+
+
+def _listed_files(directory: Path) -> list[str]:
+    """The report files the manifest of ``directory`` lists ([] without a readable one)."""
+    try:
+        listed = json.loads((directory / MANIFEST).read_text(encoding="utf-8"))["files"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
+    return [n for n in listed if _is_report_name(n)] if isinstance(listed, list) else []
+
+
+def report_files(out_dir: str | Path) -> list[str]:
+    """The files of the last complete report in ``out_dir``, as its manifest lists them.
+
+    Parameters
+    ----------
+    out_dir : str or path
+        A directory :func:`write_report` wrote into.
+
+    Returns
+    -------
+    list of str
+        Sorted file names (``index.html``, ``report.json`` and the figures), without the
+        manifest itself; empty when ``out_dir`` holds no report.
+    """
+    d = Path(out_dir)
+    return sorted(n for n in _listed_files(d) if (d / n).is_file())
+
+
+def _previous_files(directory: Path) -> set[str]:
+    """Files of an earlier report in ``directory``.
+
+    Those its manifest lists, and any of :data:`REPORT_FILES` (a report written before
+    manifests existed).
+    """
+    names = set(_listed_files(directory)) | set(REPORT_FILES)
+    return {n for n in names if (directory / n).is_file() or (directory / n).is_symlink()}
+
+
+@contextmanager
+def _interrupts_held() -> Iterator[None]:
+    """Hold Ctrl-C (SIGINT) during the block, then deliver it.
+
+    Only in the main thread with a Python-level handler installed (elsewhere signals cannot
+    be caught, and the block runs as is). A SIGINT received meanwhile is raised again once the
+    previous handler is back: the default handler raises ``KeyboardInterrupt`` right after
+    the block.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is None:  # installed outside Python: it could not be restored
+        yield
+        return
+    received: list[int] = []
+
+    def hold(signum: int, frame: object) -> None:
+        received.append(signum)
+
+    signal.signal(signal.SIGINT, hold)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if received and previous is not signal.SIG_IGN:
+            signal.raise_signal(signal.SIGINT)
+
+
+def _remove_empty(directories: Sequence[Path]) -> None:
+    """Remove ``directories`` (deepest first) while they are empty."""
+    for d in directories:
+        try:
+            d.rmdir()
+        except OSError:
+            break
+
+
+class _Staging:
+    """The temporary directory a report is written into, and its move into place.
+
+    Attributes
+    ----------
+    target : pathlib.Path
+        The report directory (symbolic links resolved).
+    path : pathlib.Path
+        The temporary directory: a hidden sibling of ``target`` (same parent, so a rename
+        moves it atomically), or inside an existing ``target`` when that is the root of
+        another file system or its parent is not writable.
+    created : list of pathlib.Path
+        The parents of ``target`` made for it, deepest first (removed again on failure).
+    """
+
+    def __init__(self, target: Path, path: Path, created: list[Path]) -> None:
+        self.target = target
+        self.path = path
+        self.created = created
+
+    @classmethod
+    def create(cls, out: Path) -> _Staging:
+        """Make the temporary directory of a report into ``out`` (and ``out``'s parents)."""
+        target = Path(os.path.realpath(out))
+        parent = target.parent
+        created: list[Path] = []
+        p = parent
+        while not p.exists():
+            created.append(p)
+            p = p.parent
+        name = f".{target.name or 'report'}.cdpr_fast-tmp-{secrets.token_hex(6)}"
+        try:
+            parent.mkdir(parents=True, exist_ok=True)
+            inside = target.is_dir() and os.stat(target).st_dev != os.stat(parent).st_dev
+            path = (target if inside else parent) / name  # a mount point: rename within it
+            try:
+                path.mkdir()
+            except PermissionError:
+                if inside or not target.is_dir():
+                    raise
+                path = target / name  # a parent we may not write to (``--out .`` in ~)
+                path.mkdir()
+        except BaseException:
+            _remove_empty(created)
+            raise
+        return cls(target, path, created)
+
+    def discard(self) -> None:
+        """Remove the temporary directory and the parents made for the report."""
+        with _interrupts_held():
+            shutil.rmtree(self.path, ignore_errors=True)
+            _remove_empty(self.created)
+
+    def publish(self, files: Sequence[str]) -> None:
+        """Move the complete report (``files`` and the manifest) into ``target``.
+
+        Raises
+        ------
+        InvalidInputError
+            A directory in ``target`` has the name of a report file (nothing is moved then).
+        """
+        (self.path / MANIFEST).write_text(
+            json.dumps({"generator": "cdpr_fast", "version": __version__, "files": list(files)}),
+            encoding="utf-8",
+        )
+        with _interrupts_held():
+            if not self.target.exists():
+                try:
+                    os.rename(self.path, self.target)
+                except OSError:
+                    if not self.target.is_dir():  # not a directory made meanwhile
+                        raise
+                else:
+                    return
+            self._merge(files)
+
+    def _merge(self, files: Sequence[str]) -> None:
+        """Replace the files of an earlier report in ``target`` by the new ones."""
+        tmp, target = self.path, self.target
+        names = [*files, MANIFEST]
+        for name in names:
+            dest = target / name
+            if dest.is_dir() and not dest.is_symlink():
+                raise _invalid("out_dir", f"{str(dest)!r} is a directory, not a report file")
+        stale = _previous_files(target) - set(names)
+        index = target / "index.html"
+        # No moment with an old page beside new figures: the page goes first, comes back last.
+        if index.is_file() or index.is_symlink():
+            index.unlink()
+        for name in files:
+            if name != "index.html":
+                os.replace(tmp / name, target / name)
+        for name in sorted(stale):
+            (target / name).unlink(missing_ok=True)
+        os.replace(tmp / MANIFEST, target / MANIFEST)
+        if "index.html" in files:
+            os.replace(tmp / "index.html", index)
+        tmp.rmdir()
+
+
 def write_report(
     robot: Robot,
     out_dir: str | Path,
@@ -230,6 +470,7 @@ def write_report(
     n_modes: int = 12,
     workspace_shape: tuple[int, int] | None = (9, 9),
     progress: ProgressCallback | None = None,
+    max_modes: int = MAX_MODES,
 ) -> Path:
     """Run the analyses of ``robot`` at ``pose`` and write an HTML report into ``out_dir``.
 
@@ -245,21 +486,26 @@ def write_report(
     ----------
     robot : Robot
     out_dir : str or path
-        Directory to write into (created if needed); existing files of the same names are
-        replaced.
+        Directory to write into (created if needed). The report is written into a temporary
+        directory beside it and moved in only once complete: the files of an earlier report
+        there (:data:`REPORT_FILES`, and those its :data:`MANIFEST` lists) are replaced or
+        removed, other files are left alone. On an error or ``KeyboardInterrupt`` before that,
+        ``out_dir`` is left as it was (or not created).
     pose : Pose or array_like, optional
         ``[x, y, z, rx, ry, rz]`` [m, rad]; default the robot's ``home_pose``.
     loads : array_like, optional
         Added masses at the centre of mass for the pose-error curves [kg] (0 is always
         included); default 6 values from 0 to half the platform mass.
     n_modes : int, optional
-        Lowest DSM modes listed in the table.
+        Lowest DSM modes listed in the table, at most ``max_modes``.
     workspace_shape : (int, int) or None, optional
         Points of the workspace maps along x and y; None skips them.
     progress : callable (done, total), optional
         Called with the steps done and their total after each step of the report (and each
         chunk of the workspace sweeps); None (or False) is silent. Nothing is drawn here:
         ``cdpr-fast report`` passes a progress bar.
+    max_modes : int, optional
+        Most DSM modes of one search (default :data:`cdpr_fast.dynamics.MAX_MODES`).
 
     Returns
     -------
@@ -269,21 +515,23 @@ def write_report(
     Raises
     ------
     InvalidInputError
-        Bad pose, loads, ``n_modes``, ``workspace_shape`` or ``progress``.
+        Bad ``out_dir`` (not a path, or an existing file), pose, loads, ``n_modes``,
+        ``workspace_shape`` or ``progress``; or a directory in ``out_dir`` has the name of a
+        report file.
     InfeasiblePoseError, ConvergenceError
         The statics at ``pose`` cannot be solved (nothing is written then).
     """
     t0 = time.perf_counter()
     if not isinstance(robot, Robot):
         raise _invalid("robot", f"expected a Robot, got {type(robot).__name__}")
+    out = _out_dir(out_dir)
     if pose is None:
         if robot.home_pose is None:
             raise _invalid("pose", "required: the robot has no home_pose")
         pose = robot.home_pose
     pose = as_pose(pose)
     masses = pose_error_masses(robot, loads)
-    if not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
-        raise _invalid("n_modes", f"expected a positive integer, got {n_modes!r}")
+    n_modes = check_limit("n_modes", n_modes, "max_modes", max_modes)
     ws_shape: tuple[int, int] | None = None
     if workspace_shape is not None:
         shape = tuple(workspace_shape)
@@ -291,168 +539,186 @@ def write_report(
             raise _invalid("workspace_shape", f"expected two positive integers, got {shape!r}")
         ws_shape = (int(shape[0]), int(shape[1]))
     steps = _Steps(_callback(progress), workspace=ws_shape is not None)
-    out = Path(out_dir)
     data: dict[str, Any] = {"robot": robot.name, "pose": pose.as_array(), "version": __version__}
     notes: list[str] = []
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        steps.emit(0)
+    staging: _Staging | None = None
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            steps.emit(0)
 
-        # -- statics and the robot figure -----------------------------------------------------
-        an = PoseAnalysis.solve(robot, pose)  # before anything is written
-        out.mkdir(parents=True, exist_ok=True)
-        page = _Page(out)
-        sd = an.statics_table()
-        data["statics"] = sd
-        fig = _new_figure(7.5, 6.0)
-        plot_robot(robot, an.catenary, fig.add_subplot(projection="3d"))
-        fig_robot = page.figure(
-            fig, "robot.png", "Cables as elastic catenaries (solid) and straight chords (dashed)."
-        )
-        steps.step()
+            # -- statics and the robot figure ------------------------------------------------------
+            an = PoseAnalysis.solve(robot, pose)  # before anything is written
+            staging = _Staging.create(out)
+            page = _Page(staging.path)
+            sd = an.statics_table()
+            data["statics"] = sd
+            fig = _new_figure(7.5, 6.0)
+            plot_robot(robot, an.catenary, fig.add_subplot(projection="3d"))
+            fig_robot = page.figure(
+                fig,
+                "robot.png",
+                "Cables as elastic catenaries (solid) and straight chords (dashed).",
+            )
+            steps.step()
 
-        # -- stiffness ------------------------------------------------------------------------
-        kd = an.stiffness_table()
-        data["stiffness"] = kd
-        trans = an.translational_eigenvalues
-        data["stiffness_translational_eigenvalues"] = trans
-        steps.step()
+            # -- stiffness -------------------------------------------------------------------------
+            kd = an.stiffness_table()
+            data["stiffness"] = kd
+            trans = an.translational_eigenvalues
+            data["stiffness_translational_eigenvalues"] = trans
+            steps.step()
 
-        # -- pose error -----------------------------------------------------------------------
-        results = an.pose_errors(masses)
-        data["pose_error"] = {
-            k: {
-                "added_mass": r.added_mass,
-                "position_error": r.position_error,
-                "rotation_error": r.rotation_error,
-                "status": r.status,
+            # -- pose error ------------------------------------------------------------------------
+            results = an.pose_errors(masses)
+            data["pose_error"] = {
+                k: {
+                    "added_mass": r.added_mass,
+                    "position_error": r.position_error,
+                    "rotation_error": r.rotation_error,
+                    "status": r.status,
+                }
+                for k, r in results.items()
             }
-            for k, r in results.items()
-        }
-        fig = _new_figure(11.0, 4.2)
-        plot_pose_error(results, fig.add_subplot(1, 2, 1), component="z")
-        plot_pose_error(results, fig.add_subplot(1, 2, 2), component="norm")
-        fig_pe = page.figure(
-            fig,
-            "pose_error.png",
-            "Pose error against the added mass, unstrained lengths held: vertical component "
-            "(left) and norm (right). Solid: catenary forward model; dashed: spring.",
-        )
-        steps.step()
+            fig = _new_figure(11.0, 4.2)
+            plot_pose_error(results, fig.add_subplot(1, 2, 1), component="z")
+            plot_pose_error(results, fig.add_subplot(1, 2, 2), component="norm")
+            fig_pe = page.figure(
+                fig,
+                "pose_error.png",
+                "Pose error against the added mass, unstrained lengths held: vertical component "
+                "(left) and norm (right). Solid: catenary forward model; dashed: spring.",
+            )
+            steps.step()
 
-        # -- natural frequencies --------------------------------------------------------------
-        modes: dict[str, Modes] = {m: an.modes(m) for m in MODE_METHODS[:-1]}
-        modes["dsm"] = an.modes("dsm", n_modes=int(n_modes))
-        f_lo, f_hi = an.frf_band
-        band = an.modes("dsm", fmax=f_hi)
-        data["modes"] = {
-            m: {
-                "frequencies": md.frequencies,
-                "labels": list(md.labels),
-                "cable_energy_share": md.cable_energy_share,
+            # -- natural frequencies ---------------------------------------------------------------
+            modes: dict[str, Modes] = {m: an.modes(m) for m in MODE_METHODS[:-1]}
+            modes["dsm"] = an.modes("dsm", n_modes=n_modes, max_modes=max_modes)
+            f_lo, f_hi = an.frf_band
+            band = an.modes("dsm", fmax=f_hi)
+            data["modes"] = {
+                m: {
+                    "frequencies": md.frequencies,
+                    "labels": list(md.labels),
+                    "cable_energy_share": md.cable_energy_share,
+                }
+                for m, md in modes.items()
             }
-            for m, md in modes.items()
-        }
-        data["dsm_band"] = {
-            "fmax": f_hi,
-            "frequencies": band.frequencies,
-            "labels": list(band.labels),
-        }
-        fig = _new_figure(7.0, 5.0)
-        shown: dict[str, Modes] = {m: modes[m] for m in MODE_METHODS[:-1]}
-        shown[f"dsm (< {f_hi:.3g} Hz)"] = band
-        plot_frequencies(shown, fig.add_subplot(), fmax=f_hi)
-        fig_freq = page.figure(
-            fig,
-            "frequencies.png",
-            f"Natural frequencies by method; the DSM column holds every mode below {f_hi:.3g} Hz.",
-        )
-        steps.step()
+            data["dsm_band"] = {
+                "fmax": f_hi,
+                "frequencies": band.frequencies,
+                "labels": list(band.labels),
+            }
+            fig = _new_figure(7.0, 5.0)
+            shown: dict[str, Modes] = {m: modes[m] for m in MODE_METHODS[:-1]}
+            shown[f"dsm (< {f_hi:.3g} Hz)"] = band
+            plot_frequencies(shown, fig.add_subplot(), fmax=f_hi)
+            fig_freq = page.figure(
+                fig,
+                "frequencies.png",
+                "Natural frequencies by method; the DSM column holds every mode below "
+                f"{f_hi:.3g} Hz.",
+            )
+            steps.step()
 
-        # -- FRF ------------------------------------------------------------------------------
-        frf = an.frf(np.linspace(f_lo, f_hi, 3000))
-        dof_z = 2
-        fig = _new_figure(9.0, 4.2)
-        plot_frf(frf, fig.add_subplot(), dof=dof_z, modes=band)
-        fig_frf = page.figure(
-            fig,
-            "frf.png",
-            f"Receptance |H_zz| of the DSM model (cable loss factor {frf.damping:g}); dotted "
-            "lines: DSM natural frequencies (blue platform, red cable).",
-        )
-        steps.step()
+            # -- FRF -------------------------------------------------------------------------------
+            frf = an.frf(np.linspace(f_lo, f_hi, 3000))
+            dof_z = 2
+            fig = _new_figure(9.0, 4.2)
+            plot_frf(frf, fig.add_subplot(), dof=dof_z, modes=band)
+            fig_frf = page.figure(
+                fig,
+                "frf.png",
+                f"Receptance |H_zz| of the DSM model (cable loss factor {frf.damping:g}); dotted "
+                "lines: DSM natural frequencies (blue platform, red cable).",
+            )
+            steps.step()
 
-        # -- workspace maps -------------------------------------------------------------------
-        if ws_shape is None:
-            ws_html = '<p class="note">Workspace maps skipped (no grid requested).</p>'
-        else:
-            try:
-                maps = workspace_maps(
-                    robot, pose, ws_shape, float(masses.max()), progress=steps.sweeps()
-                )
-            except CdprError as exc:
-                ws_html = f'<p class="note">Workspace sweep failed: {_e(exc)}</p>'
+            # -- workspace maps --------------------------------------------------------------------
+            if ws_shape is None:
+                ws_html = '<p class="note">Workspace maps skipped (no grid requested).</p>'
             else:
-                data["workspace"] = maps.as_dict()
-                ws_html = _workspace_section(maps, page)
-            steps.sweeps_done()
+                try:
+                    maps = workspace_maps(
+                        robot, pose, ws_shape, float(masses.max()), progress=steps.sweeps()
+                    )
+                except CdprError as exc:
+                    ws_html = f'<p class="note">Workspace sweep failed: {_e(exc)}</p>'
+                else:
+                    data["workspace"] = maps.as_dict()
+                    ws_html = _workspace_section(maps, page)
+                steps.sweeps_done()
 
-    for w in caught:
-        text = str(w.message).strip().splitlines()[0] if str(w.message).strip() else ""
-        if text and text not in notes:
-            notes.append(text)
-    data["warnings"] = notes
-    data["seconds"] = time.perf_counter() - t0
+        for w in caught:
+            text = str(w.message).strip().splitlines()[0] if str(w.message).strip() else ""
+            if text and text not in notes:
+                notes.append(text)
+        data["warnings"] = notes
+        data["seconds"] = time.perf_counter() - t0
 
-    # -- the page -----------------------------------------------------------------------------
-    params, sag = an.cable_parameters, an.sag
-    page.add(_header(robot, pose, __version__))
-    page.add(
-        "<h2>Robot and cable profiles</h2>"
-        f'<div class="figs">{fig_robot}</div>'
-        + _table(
-            ["cable", "chord l [m]", "sag [mm]", "sag / l [%]", "chord tension T [N]", "λ² [-]"],
-            [
+        # -- the page -----------------------------------------------------------------------------
+        params, sag = an.cable_parameters, an.sag
+        page.add(_header(robot, pose, __version__))
+        page.add(
+            "<h2>Robot and cable profiles</h2>"
+            f'<div class="figs">{fig_robot}</div>'
+            + _table(
                 [
-                    name,
-                    float(params["chord"][i]),
-                    float(1e3 * sag[i]),
-                    float(100 * sag[i] / params["chord"][i]),
-                    float(params["tension"][i]),
-                    float(params["lambda2"][i]),
-                ]
-                for i, name in enumerate(robot.cable_names)
-            ],
+                    "cable",
+                    "chord l [m]",
+                    "sag [mm]",
+                    "sag / l [%]",
+                    "chord tension T [N]",
+                    "λ² [-]",
+                ],
+                [
+                    [
+                        name,
+                        float(params["chord"][i]),
+                        float(1e3 * sag[i]),
+                        float(100 * sag[i] / params["chord"][i]),
+                        float(params["tension"][i]),
+                        float(params["lambda2"][i]),
+                    ]
+                    for i, name in enumerate(robot.cable_names)
+                ],
+            )
+            + "<p>Sag: largest distance of the catenary from its chord. λ²: Irvine's parameter "
+            "(sag dominates the axial compliance when it is large, λ² ≳ 1).</p>"
         )
-        + "<p>Sag: largest distance of the catenary from its chord. λ²: Irvine's parameter "
-        "(sag dominates the axial compliance when it is large, λ² ≳ 1).</p>"
-    )
-    page.add(_statics_section(robot, sd))
-    page.add(_stiffness_section(robot, kd, trans))
-    page.add(_pose_error_section(results, masses, fig_pe))
-    page.add(_modes_section(modes, band, f_hi, int(n_modes), fig_freq, fig_frf))
-    page.add(f"<h2>Workspace maps</h2>{ws_html}")
-    if notes:
-        page.add("<h2>Warnings</h2>" + "".join(f'<p class="note">{_e(n)}</p>' for n in notes))
-    (out / "report.json").write_text(json.dumps(jsonable(data), indent=1), encoding="utf-8")
-    page.files.append("report.json")
-    page.add(
-        f'<footer>Numbers: <a href="report.json">report.json</a>. Written by cdpr_fast '
-        f"{_e(__version__)} on {_e(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))} in "
-        f"{data['seconds']:.1f} s. Models: elastic catenary (Irvine 1981), cable dynamic "
-        "stiffness (Irvine &amp; Caughey 1974; Starossek 1991) and its robot assembly (Yuan, "
-        "Courteille &amp; Deblaise 2015), Wittrick–Williams mode count (1971).</footer>"
-    )
-    index = out / "index.html"
-    index.write_text(
-        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-        f"<title>{_e(robot.name)}: cdpr_fast report</title><style>{CSS}</style></head>"
-        f"<body>{''.join(page.parts)}</body></html>\n",
-        encoding="utf-8",
-    )
+        page.add(_statics_section(robot, sd))
+        page.add(_stiffness_section(robot, kd, trans))
+        page.add(_pose_error_section(results, masses, fig_pe))
+        page.add(_modes_section(modes, band, f_hi, int(n_modes), fig_freq, fig_frf))
+        page.add(f"<h2>Workspace maps</h2>{ws_html}")
+        if notes:
+            page.add("<h2>Warnings</h2>" + "".join(f'<p class="note">{_e(n)}</p>' for n in notes))
+        (page.out / "report.json").write_text(
+            json.dumps(jsonable(data), indent=1), encoding="utf-8"
+        )
+        page.files.append("report.json")
+        page.add(
+            f'<footer>Numbers: <a href="report.json">report.json</a>. Written by cdpr_fast '
+            f"{_e(__version__)} on {_e(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))} in "
+            f"{data['seconds']:.1f} s. Models: elastic catenary (Irvine 1981), cable dynamic "
+            "stiffness (Irvine &amp; Caughey 1974; Starossek 1991) and its robot assembly (Yuan, "
+            "Courteille &amp; Deblaise 2015), Wittrick–Williams mode count (1971).</footer>"
+        )
+        (page.out / "index.html").write_text(
+            '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            f"<title>{_e(robot.name)}: cdpr_fast report</title><style>{CSS}</style></head>"
+            f"<body>{''.join(page.parts)}</body></html>\n",
+            encoding="utf-8",
+        )
+        page.files.append("index.html")
+        staging.publish(page.files)
+    except BaseException:  # also Ctrl-C: nothing half-written is left behind
+        if staging is not None:
+            staging.discard()
+        raise
     steps.step()
-    return index
+    return out / "index.html"
 
 
 def _header(robot: Robot, pose: Pose, version: str) -> str:
