@@ -81,6 +81,12 @@ def test_huge_frequency_and_element_counts_are_input_errors(r8, home_statics):
         dynamics.natural_frequencies(r8, st, method="fe", elements=10**7)
 
 
+def test_huge_broadcast_is_refused_before_allocating():
+    # Before: numpy's _ArrayMemoryError (80 GB) from broadcasting (1e5, 1) against (1, 1e5).
+    with pytest.raises(InvalidInputError, match="MAX_BATCH_ITEMS"):
+        catenary.solve(np.ones((100_000, 1)), -np.ones((1, 100_000)), 9.0, 4.9, 1e5)
+
+
 def test_core_refuses_outputs_it_cannot_allocate(r8, home_statics):
     """The private extension itself checks sizes: a direct call cannot abort the process."""
     pts = np.ones(1)

@@ -17,6 +17,7 @@ items and emits one warning (:class:`~cdpr_fast.errors.InvalidInputWarning` or
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -52,6 +53,9 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int32]
+
+MAX_BATCH_ITEMS = 100_000_000
+"""Most cables one catenary batch call may broadcast to (checked before the arrays are built)."""
 
 MAX_PROFILE_POINTS = 10_000_000
 """Default limit of :func:`profile` on the points of one call (160 MB of coordinates)."""
@@ -106,6 +110,15 @@ def _broadcast(
     except ValueError as exc:
         names = ", ".join([*arrays, *vecs])
         raise InvalidInputError(f"{names}: shapes do not broadcast ({exc})") from None
+    size = math.prod(shape)
+    if size > MAX_BATCH_ITEMS:
+        names = ", ".join([*arrays, *vecs])
+        raise InvalidInputError.of(
+            names.split(", ")[0],
+            f"the arguments {names} broadcast to shape {shape}, {size} cables, more than "
+            f"MAX_BATCH_ITEMS = {MAX_BATCH_ITEMS}: split the batch",
+            float(size),
+        )
     # C-contiguous and aligned (arrays from zero-copy deserialisation may be misaligned).
     out = {
         k: np.require(np.broadcast_to(a, shape).reshape(-1), np.float64, ["C", "A"])

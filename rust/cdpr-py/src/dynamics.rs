@@ -80,7 +80,7 @@ impl PyDsm {
     ) -> PyResult<CountArrays<'py>> {
         let w = Input::new("omegas", &omegas, &[None])?;
         let w = w.slice()?;
-        let counts = run(py, None, w.len() >= LONG_CHEAP, || {
+        let counts = run(py, None, fe || w.len() >= LONG_CHEAP, || {
             self.inner.counts(w, fe, parallel)
         })?
         .map_err(CoreError)?;
@@ -98,7 +98,7 @@ impl PyDsm {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let w = Input::new("omegas", &omegas, &[None])?;
         let w = w.slice()?;
-        let out = run(py, None, w.len() >= LONG_CHEAP, || {
+        let out = run(py, None, fe || w.len() >= LONG_CHEAP, || {
             self.inner.undamped(w, fe, parallel)
         })?
         .map_err(CoreError)?;
@@ -170,7 +170,7 @@ impl PyDsm {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let w = Input::new("omegas", &omegas, &[None])?;
         let w = w.slice()?;
-        let out = run(py, None, w.len() >= LONG_CHEAP, || {
+        let out = run(py, None, fe || w.len() >= LONG_CHEAP, || {
             self.inner.cable_blocks(w, fe)
         })?
         .map_err(CoreError)?;
