@@ -466,3 +466,21 @@ def test_binding_only_converts() -> None:
                 if hit:
                     problems.append(f"{rel(f)}:{lineno}: {what} {hit.group(0)!r}: {line.strip()}")
     assert problems == [], "the binding computes:\n" + "\n".join(problems)
+
+
+def test_no_private_name_crosses_a_module() -> None:
+    """A name shared between modules of the package is public in the module it belongs to."""
+    problems = []
+    for f in sorted(PACKAGE_DIR.rglob("*.py")):
+        tree = ast.parse(f.read_text(encoding="utf-8"), filename=str(f))
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.ImportFrom):
+                continue
+            internal = node.level > 0 or (node.module or "").startswith(PACKAGE)
+            if not internal:
+                continue
+            for alias in node.names:
+                private = alias.name.startswith("_") and not alias.name.startswith("__")
+                if private and alias.name != "_core":  # the extension module itself
+                    problems.append(f"{rel(f)}:{node.lineno}: imports {alias.name}")
+    assert problems == [], "private names imported across modules:\n" + "\n".join(problems)

@@ -31,7 +31,7 @@ from .errors import InvalidInputError
 if TYPE_CHECKING:
     from scipy.spatial.transform import Rotation
 
-__all__ = ["Pose", "rotation_matrix", "rotation_vector", "skew"]
+__all__ = ["Pose", "real_array", "rotation_matrix", "rotation_vector", "skew"]
 
 FloatArray = NDArray[np.float64]
 
@@ -60,7 +60,7 @@ def _bool_entry(value: object, depth: int = 0) -> object | None:
     return None
 
 
-def _real_array(name: str, value: object, shape: tuple[int, ...] | None) -> FloatArray:
+def real_array(name: str, value: object, shape: tuple[int, ...] | None) -> FloatArray:
     """Return ``value`` as a new read-only, finite float64 array of ``shape`` (None: any).
 
     Booleans (also mixed with numbers in a list), strings, complex numbers and objects are
@@ -164,7 +164,7 @@ def rotation_matrix(rotation: ArrayLike) -> FloatArray:
     InvalidInputError
         If ``rotation`` is not 3 finite real numbers.
     """
-    return _exp(_real_array("rotation", rotation, (3,)))
+    return _exp(real_array("rotation", rotation, (3,)))
 
 
 def rotation_vector(matrix: ArrayLike) -> FloatArray:
@@ -187,11 +187,11 @@ def rotation_vector(matrix: ArrayLike) -> FloatArray:
     InvalidInputError
         If ``matrix`` is not a finite real 3×3 array, or its determinant is not positive.
     """
-    return _log(_real_array("matrix", matrix, (3, 3)))
+    return _log(real_array("matrix", matrix, (3, 3)))
 
 
 def _check_rotation_matrix(name: str, value: ArrayLike) -> FloatArray:
-    r = _real_array(name, value, (3, 3))
+    r = real_array(name, value, (3, 3))
     ortho = float(np.max(np.abs(r.T @ r - np.eye(3))))
     if ortho > ORTHONORMAL_TOL:
         raise _input_error(
@@ -237,8 +237,8 @@ class Pose:
     rotation: FloatArray = field(default_factory=_zeros3)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "position", _real_array("position", self.position, (3,)))
-        object.__setattr__(self, "rotation", _real_array("rotation", self.rotation, (3,)))
+        object.__setattr__(self, "position", real_array("position", self.position, (3,)))
+        object.__setattr__(self, "rotation", real_array("rotation", self.rotation, (3,)))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Pose):
@@ -276,7 +276,7 @@ class Pose:
             If ``matrix`` is not a finite 3×3 proper rotation, or ``position`` is invalid.
         """
         r = _check_rotation_matrix("matrix", matrix)
-        p = _zeros3() if position is None else _real_array("position", position, (3,))
+        p = _zeros3() if position is None else real_array("position", position, (3,))
         return cls(position=p, rotation=_log(r))
 
     @classmethod
@@ -297,7 +297,7 @@ class Pose:
         InvalidInputError
             If ``values`` is not 6 finite real numbers.
         """
-        x = _real_array("pose", values, (6,))
+        x = real_array("pose", values, (6,))
         return cls(position=x[:3], rotation=x[3:])
 
     @classmethod
@@ -328,7 +328,7 @@ class Pose:
             )
         if not rotation.single:
             raise _input_error("rotation", f"expected a single rotation, got {len(rotation)}")
-        p = _zeros3() if position is None else _real_array("position", position, (3,))
+        p = _zeros3() if position is None else real_array("position", position, (3,))
         return cls(position=p, rotation=rotation.as_rotvec())
 
     # -- conversions ------------------------------------------------------------------------
@@ -381,7 +381,7 @@ class Pose:
         InvalidInputError
             If ``points`` is not finite real numbers with a last axis of length 3.
         """
-        b = _real_array("points", points, None)
+        b = real_array("points", points, None)
         if b.ndim not in (1, 2) or b.shape[-1] != 3:
             raise _input_error("points", f"expected shape (3,) or (n, 3), got {b.shape}")
         return self.position + b @ self.matrix.T
@@ -439,8 +439,8 @@ class Pose:
         InvalidInputError
             If ``dp`` or ``dtheta`` is not 3 finite real numbers.
         """
-        step = _real_array("dp", dp, (3,))
-        rot = _real_array("dtheta", dtheta, (3,))
+        step = real_array("dp", dp, (3,))
+        rot = real_array("dtheta", dtheta, (3,))
         return Pose(position=self.position + step, rotation=_log(_exp(rot) @ self.matrix))
 
     def __reduce__(self) -> tuple[Any, ...]:

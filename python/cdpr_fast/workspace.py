@@ -40,8 +40,9 @@ from .errors import (
     check_int,
     check_threads,
 )
-from .pose import Pose, _real_array
-from .robot import Robot, _path_argument, _write_whole
+from .files import path_argument, write_whole
+from .pose import Pose, real_array
+from .robot import Robot
 from .statics import core_robot, load_of, poses_array
 
 __all__ = ["PoseGrid", "SweepResult", "grid", "sweep"]
@@ -191,7 +192,7 @@ def grid(
             f"poses (x × y × z), more than max_poses = {limit} (pass a larger max_poses= to "
             "grid to allow more poses)",
         )
-    rot = _real_array("rotation", rotation, None).reshape(-1)
+    rot = real_array("rotation", rotation, None).reshape(-1)
     if rot.size != 3:
         raise _invalid("rotation", f"expected 3 finite numbers, got {rot.tolist()}")
     if robot.platform.kind == "point" and np.any(rot != 0):
@@ -215,7 +216,7 @@ SWEEP_FILE_SUFFIXES = (".npz", ".nc")
 
 def _sweep_path(path: object) -> Path:
     """A :meth:`SweepResult.save` / :meth:`SweepResult.load_file` path, checked."""
-    p = Path(_path_argument("path", path))
+    p = Path(path_argument("path", path))
     if p.suffix not in SWEEP_FILE_SUFFIXES:
         raise _invalid("path", f"expected a .npz or .nc file name, got {p.name!r}")
     return p
@@ -505,7 +506,7 @@ class SweepResult:
             def write(f: BinaryIO) -> None:
                 np.savez(f, **arrays)
 
-        _write_whole(p, write, overwrite=bool(overwrite))
+        write_whole(p, write, overwrite=bool(overwrite))
         return p
 
     @classmethod
