@@ -98,6 +98,37 @@ def test_frf_default_band_dof_and_table(capsys, r8, home_statics):
     assert "Camera4" in out and "|H_zz|" in out and "frequency [Hz]" in out
 
 
+@pytest.mark.parametrize("name", ["cogiro", "r8"])
+def test_frf_peaks_are_tied_to_their_modes(name, capsys, robots, home_statics):
+    path = str(EXAMPLES / f"{name}.toml")
+    data, err = run_json(["frf", path, "--n", "3000"], capsys)
+    assert err == ""
+    robot, st = robots[name], home_statics[name]
+    f = np.asarray(data["frequencies"])
+    frf = D.frequency_response(robot, st, f)
+    np.testing.assert_allclose(data["phase"], frf.phase(2), rtol=1e-15)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        modes = D.natural_frequencies(robot, st, fmax=float(f[-1]))
+    peaks = data["peaks"]
+    assert [pk["frequency"] for pk in peaks] == data["peak_frequencies"]
+    assert [pk["magnitude"] for pk in peaks] == data["peak_magnitudes"]
+    for pk, ref in zip(peaks, D.frf_peaks(frf, modes, dof=2), strict=True):
+        assert pk["mode_index"] == ref.mode_index is not None
+        assert pk["mode_frequency"] == modes.frequencies[pk["mode_index"]]
+        assert pk["label"] == modes.labels[pk["mode_index"]]
+        assert -np.pi <= pk["phase"] <= 0.0
+    assert main(["frf", path, "--n", "3000"]) == 0
+    out = capsys.readouterr().out
+    assert "DSM mode #" in out and "phase [rad]" in out and "mode [Hz]" in out
+    n_plat = sum(pk["label"] == "platform" for pk in peaks)
+    assert f"{n_plat} of {len(peaks)} peaks are platform modes" in out
+    rows = out.splitlines()[3 : 3 + len(peaks)]
+    for row, pk in zip(rows, peaks, strict=True):
+        cells = row.split()
+        assert cells[4] == str(pk["mode_index"] + 1) and cells[6] == pk["label"]
+
+
 def test_frf_warning_is_one_line(capsys):
     # A band reaching 36 % of FC8's first axial cable frequency: the DSM warns, the CLI prints
     # the warning as one line and still succeeds.

@@ -133,6 +133,77 @@ def test_plot_frf_marks_modes(home_statics, robots):
         P.plot_frf(frf, dof=6)
 
 
+def test_plot_frf_styles_modes_phase_peaks_and_legend_off_the_data(home_statics, robots):
+    robot, st = robots["cogiro"], home_statics["cogiro"]
+    frf = D.frequency_response(robot, st, np.linspace(0.5, 10.0, 600))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", D.ModelValidityWarning)
+        modes = D.natural_frequencies(robot, st, fmax=10.0)
+    peaks = D.frf_peaks(frf, modes, dof=2)
+    fig, (ax, ax_ph) = plt.subplots(2, 1, sharex=True, layout="constrained")
+    assert P.plot_frf(frf, (ax, ax_ph), dof=2, modes=modes, peaks=peaks) is ax
+    # Platform modes: solid blue, wider; cable modes: thin dashed red; one collection each axes.
+    marks = ax.collections[0]
+    np.testing.assert_allclose([m[0, 0] for m in marks.get_segments()], modes.frequencies)
+    plat = np.asarray(modes.labels) == "platform"
+    assert plat.any() and (~plat).any()
+    styles = marks.get_linestyles()
+    widths = marks.get_linewidths()
+    colors = marks.get_colors()
+    for k, p in enumerate(plat):
+        dashed = styles[k][1] is not None  # (offset, dash pattern); None: solid
+        assert dashed != p
+        assert widths[k] == (1.0 if p else 0.5)
+        expected = matplotlib.colors.to_rgba(P.PLATFORM_COLOR if p else P.CABLE_COLOR, 0.75)
+        np.testing.assert_allclose(colors[k], expected)
+    # The phase on the second axes, with the same marks.
+    np.testing.assert_allclose(ax_ph.get_lines()[0].get_ydata(), frf.phase(2))
+    assert len(ax_ph.collections[0].get_segments()) == modes.frequencies.size
+    assert "rad" in ax_ph.get_ylabel() and ax_ph.get_xlabel().startswith("frequency")
+    # Peak markers where the peaks are.
+    drawn = np.concatenate([ln.get_xdata() for ln in ax.get_lines()[1:]])
+    np.testing.assert_allclose(np.sort(drawn), sorted(p.frequency for p in peaks))
+    # The legend stands outside the axes: it overlaps neither the curve's axes nor the phase.
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    leg = ax.get_legend().get_window_extent(renderer)
+    for a in (ax, ax_ph):
+        box = a.get_window_extent(renderer)
+        assert leg.y0 >= box.y1 - 0.5 or leg.y1 <= box.y0 + 0.5
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "platform mode" in labels and "cable mode" in labels
+    # An array of two axes (plt.subplots) works too; three do not.
+    _, axs = plt.subplots(2, 1)
+    assert P.plot_frf(frf, axs, modes=modes) is axs[0]
+    _, axs3 = plt.subplots(3, 1)
+    with pytest.raises(InvalidInputError, match="ax"):
+        P.plot_frf(frf, axs3)
+
+
+@pytest.mark.parametrize("name", ["fc8", "camera4"])
+def test_plot_tensions_bars_against_bounds(name, home_statics, robots):
+    robot, st = robots[name], home_statics[name]
+    ax = P.plot_tensions(robot, st)
+    bars = ax.patches
+    assert len(bars) == 2 * robot.m
+    np.testing.assert_allclose([b.get_height() for b in bars[: robot.m]], st.tensions)
+    np.testing.assert_allclose([b.get_height() for b in bars[robot.m :]], st.tensions_exit)
+    lows = ax.collections[0].get_segments()
+    np.testing.assert_allclose([s[0, 1] for s in lows], robot.tension_min)
+    if np.all(np.isfinite(robot.tension_max)):
+        highs = ax.collections[1].get_segments()
+        np.testing.assert_allclose([s[0, 1] for s in highs], robot.tension_max)
+    assert ax.get_ylabel() == "tension [N]"
+    assert [t.get_text() for t in ax.get_xticklabels()] == list(robot.cable_names)
+    ax.figure.canvas.draw()
+    leg = ax.get_legend().get_window_extent()
+    assert leg.y0 >= ax.get_window_extent().y1 - 0.5  # above the bars, off the data
+    spring = S.inverse_statics(robot, robot.home_pose, model="spring")
+    assert isinstance(P.plot_tensions(robot, spring), Axes)
+    with pytest.raises(InvalidInputError, match="statics"):
+        P.plot_tensions(robot, None)  # type: ignore[arg-type]
+
+
 def _stub_sweep(shuffle: bool):
     xs, ys, zs = np.linspace(-1, 1, 4), np.linspace(-2, 0, 3), np.array([0.5, 1.0])
     gx, gy, gz = np.meshgrid(xs, ys, zs, indexing="ij")
@@ -242,6 +313,46 @@ def test_report_writes_html_and_figures(name, tmp_path, robots, home_statics):
     html = index.read_text()
     for section in ("Statics", "Cartesian stiffness", "Pose error", "Natural frequencies", "FRF"):
         assert section in html or section.lower() in html.lower()
+
+
+def test_report_frf_peaks_tension_chart_and_maps(tmp_path, robots):
+    robot = robots["cogiro"]
+    index = write_report(robot, tmp_path / "out", workspace_shape=(3, 3))
+    refs = _check_page(index)
+    assert {"tensions.png", "frf.png", "workspace_frequency.png"} <= set(refs)
+    data = json.loads((index.parent / "report.json").read_text())
+    frf = data["frf"]
+    assert frf["dof"] == 2 and frf["peaks"]
+    band = data["dsm_band"]
+    for pk in frf["peaks"]:
+        assert pk["mode_index"] is not None
+        assert pk["mode_frequency"] == band["frequencies"][pk["mode_index"]]
+        assert pk["label"] == band["labels"][pk["mode_index"]]
+    assert any(pk["label"] == "platform" for pk in frf["peaks"])
+    text = index.read_text()
+    assert "Frequency response" in text and "peak [Hz]" in text and "τ_min" in text
+    # The cable-mode interference map once the sweep has that quantity.
+    have_near = "cable_modes_near_first_platform_mode" in data["workspace"]["data"]
+    assert ("workspace_cable_modes.png" in refs) == have_near
+    # The mode table pairs the static models' modes with the DSM's platform modes by shape.
+    pairs = data["mode_pairs"]
+    sel = pairs["dsm"]
+    assert 1 <= len(sel["frequencies"]) <= 6
+    assert all(share > 0.5 for share in sel["platform_share"])
+    assert "DSM vs spring [%]" in text and "cable modes ±10 % [Hz]" in text
+    n_spring = len(data["modes"]["spring"]["frequencies"])
+    for method, listed in pairs["pairs"].items():
+        assert len({q["dsm_index"] for q in listed}) == len(listed)  # one to one
+        assert len({q["index"] for q in listed}) == len(listed)
+        for q in listed:
+            assert q["dsm_frequency"] == sel["frequencies"][q["dsm_index"]]
+            assert q["frequency"] == data["modes"][method]["frequencies"][q["index"]]
+            assert q["mac"] >= 0.5
+    for q in pairs["pairs"]["spring"]:  # each paired spring frequency is on the DSM row
+        assert f"<td>{q['frequency']:.5g}</td>" in text
+    unpaired = set(range(n_spring)) - {q["index"] for q in pairs["pairs"]["spring"]}
+    for i in unpaired:  # named in the note below the table
+        assert f"#{i + 1} {data['modes']['spring']['frequencies'][i]:.4g} Hz" in text
 
 
 def test_report_with_the_real_workspace(tmp_path, robots):

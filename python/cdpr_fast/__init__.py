@@ -14,6 +14,8 @@ statics
     Inverse and forward statics with sagging cables, Cartesian stiffness, pose error.
 dynamics
     Dynamic stiffness, natural frequencies (Wittrick–Williams), FRFs, mode shapes.
+cable_modes
+    The deflected shape of each cable along its arc in a mode (closed-form cable DSM).
 workspace
     Sweeps over many poses (grids, Dask), with per-pose status.
 analysis

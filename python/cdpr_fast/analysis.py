@@ -16,6 +16,7 @@ Units: SI (m, N, kg, rad); frequencies in Hz.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -28,16 +29,20 @@ from . import workspace
 from .catenary import profile
 from .dynamics import (
     AXIAL_WARNING_RATIO,
+    FRF_PEAK_PROMINENCE,
     MAX_FREQUENCIES,
     MAX_MODES,
     FrequencyResponse,
+    FrfPeak,
     Method,
     Modes,
     dsm_core,
     frequency_response,
+    frf_peaks,
+    match_modes,
     natural_frequencies,
 )
-from .errors import STATUS_MESSAGES, InvalidInputError
+from .errors import STATUS_MESSAGES, ConvergenceError, InvalidInputError, ModelValidityWarning
 from .pose import Pose
 from .robot import Robot
 from .statics import (
@@ -101,9 +106,6 @@ POSE_ERROR_CASES: tuple[tuple[StaticsModel, StaticsModel], ...] = (
     ("spring", "spring"),
 )
 """``(forward model, model whose unstrained lengths are held)`` of the report's pose errors."""
-
-FRF_PEAK_PROMINENCE = 0.01
-"""Prominence of the FRF peaks in decades of ``|H_jj|`` (:func:`scipy.signal.find_peaks`)."""
 
 MAX_FREQUENCY_HZ = 1e6
 """Highest frequency [Hz] an FRF band or a mode search may reach (``--fmin``, ``--fmax``): far
@@ -373,13 +375,15 @@ def _check_frf_options(
 
 
 def _check_modes_options(
-    n_modes: int | None, fmax: float | None, max_modes: int
+    n_modes: int | None, fmax: float | None, max_modes: int, platform_modes: int | None = None
 ) -> tuple[int | None, float | None]:
     """Check the mode options before anything is solved; return ``n_modes, fmax``."""
     if n_modes is not None:
         n_modes = check_limit("n_modes", n_modes, "--max-modes", max_modes)
     else:
         _check_positive("--max-modes", max_modes)
+    if platform_modes is not None:
+        check_limit("--platform-modes", platform_modes, "--max-modes", max_modes)
     if fmax is not None:
         fmax = _check_frequency("fmax", fmax)
         if fmax == 0:
@@ -393,6 +397,26 @@ def _modes_record(md: Modes) -> dict[str, Any]:
         "multiplicity": md.multiplicity,
         "labels": list(md.labels),
         "cable_energy_share": md.cable_energy_share,
+        "platform_share": md.platform_share,
+        "direction": list(md.direction),
+        "mode_numbers": md.mode_numbers,
+        "effective_mass": md.effective_mass,
+    }
+
+
+def _platform_modes_record(md: Modes) -> dict[str, Any]:
+    """A ``platform_modes`` selection as JSON-able data (see :meth:`PoseAnalysis.modes_table`)."""
+    return {
+        **_modes_record(md),
+        "participation": md.participation,
+        "nearby_cable_modes": [
+            {name: rec[name] for name in ("number", "frequency", "platform_share")}
+            for rec in md.nearby_cable_modes
+        ],
+        "residual_share": md.residual_share,
+        "search_top": md.search_top,
+        "platform_threshold": md.platform_threshold,
+        "cable_band": md.cable_band,
     }
 
 
@@ -605,6 +629,7 @@ class PoseAnalysis:
         n_modes: int | None = 12,
         fmax: float | None = None,
         max_modes: int = MAX_MODES,
+        platform_modes: int | None = None,
     ) -> dict[str, Any]:
         """Natural frequencies by :data:`MODE_METHODS` (the data behind ``cdpr-fast modes``).
 
@@ -617,16 +642,26 @@ class PoseAnalysis:
         max_modes : int, optional
             Most DSM modes: a larger ``n_modes``, or more modes below ``fmax``, is an error
             before the search.
+        platform_modes : int, optional
+            Also the first this many platform modes of the DSM, the cable modes around them and
+            the static models' modes paired with them (:meth:`mode_pairs`).
 
         Returns
         -------
         dict
             ``methods[method]`` with ``frequencies`` [Hz], ``multiplicity``, ``labels`` (one
-            per frequency) and ``cable_energy_share``; empty lists when no mode lies below
-            ``fmax``.
+            per frequency), ``cable_energy_share``, ``platform_share``, ``direction``,
+            ``mode_numbers`` and ``effective_mass`` (k, dof) [kg, kg m²]; empty lists when no
+            mode lies below ``fmax``. With ``platform_modes``, ``platform_modes``: ``dsm``
+            (the selection: as a method, plus ``participation``, ``nearby_cable_modes`` (per
+            mode ``number``, ``frequency`` [Hz], ``platform_share`` lists),
+            ``residual_share``, ``search_top`` [Hz], ``platform_threshold``, ``cable_band``),
+            ``statics`` (per static method, as a method) and ``pairs`` (per static method, the
+            :meth:`~cdpr_fast.dynamics.ModePair.as_dict` of each pair; ``index_a`` into that
+            method's modes, ``index_b`` into ``dsm``), and ``mass_matrix`` (dof, dof).
         """
-        n_modes, fmax = _check_modes_options(n_modes, fmax, max_modes)
-        return {
+        n_modes, fmax = _check_modes_options(n_modes, fmax, max_modes, platform_modes)
+        out: dict[str, Any] = {
             "robot": self.robot.name,
             "pose": self.pose.as_array(),
             "n_modes": n_modes,
@@ -637,6 +672,55 @@ class PoseAnalysis:
                 )
                 for method in MODE_METHODS
             },
+        }
+        if platform_modes is not None:
+            pm = self.mode_pairs(platform_modes=platform_modes, max_modes=max_modes)
+            out["platform_modes"] = {
+                "platform_modes": platform_modes,
+                "dsm": _platform_modes_record(pm["dsm"]),
+                "statics": {m: _modes_record(md) for m, md in pm["statics"].items()},
+                "pairs": {m: [p.as_dict() for p in ps] for m, ps in pm["pairs"].items()},
+                "mass_matrix": pm["dsm"].mass_matrix,
+            }
+        return out
+
+    def mode_pairs(self, *, platform_modes: int = 6, max_modes: int = MAX_MODES) -> dict[str, Any]:
+        """The first platform modes of the DSM, and the static models' modes paired with them.
+
+        The DSM modes are its first ``platform_modes`` platform-dominated modes
+        (:func:`~cdpr_fast.dynamics.natural_frequencies` with ``platform_modes=``, each with
+        the cable modes within ±10 % of it in ``nearby_cable_modes``; computed once and kept).
+        Each static-stiffness method's modes (:data:`MODE_METHODS` but the DSM) are paired
+        with them by :func:`~cdpr_fast.dynamics.match_modes` (MAC of the platform motions with
+        the platform mass), not by their order: a static mode whose motion the DSM spreads
+        over cable modes has no partner.
+
+        Parameters
+        ----------
+        platform_modes : int, optional
+            How many platform modes of the DSM to find.
+        max_modes : int, optional
+            Most DSM modes of the search.
+
+        Returns
+        -------
+        dict
+            ``dsm`` (the selected :class:`~cdpr_fast.dynamics.Modes`), ``statics`` (per static
+            method its :class:`~cdpr_fast.dynamics.Modes`) and ``pairs`` (per static method the
+            list of :class:`~cdpr_fast.dynamics.ModePair`: ``index_a`` into that method's
+            modes, ``index_b`` into ``dsm``, both frequencies [Hz], ``mac``, ``direction``).
+        """
+        key = ("dsm-platform", int(platform_modes), None, max_modes)
+        if key not in self._modes:
+            self._modes[key] = natural_frequencies(
+                self.robot, self.catenary, platform_modes=platform_modes, max_modes=max_modes
+            )
+        dsm = self._modes[key]
+        others = {m: self.modes(m) for m in MODE_METHODS if m != "dsm"}
+        return {
+            "dsm": dsm,
+            "statics": others,
+            "pairs": {m: match_modes(md, dsm) for m, md in others.items()},
         }
 
     # -- frequency response -------------------------------------------------------------------
@@ -677,6 +761,42 @@ class PoseAnalysis:
             max_frequencies=max_frequencies,
         )
 
+    def frf_peaks(self, frf: FrequencyResponse, *, dof: int = 2) -> list[FrfPeak]:
+        """Peaks of ``|H_jj|``, each tied to a DSM natural frequency and its label.
+
+        The DSM modes are those below the top of the FRF's band (every mode there, searched
+        once and kept; :func:`cdpr_fast.dynamics.frf_peaks` ties each peak to one of them).
+        The search's own warnings are not repeated (the FRF warns about its band itself).
+        When the band holds more than :data:`MAX_MODES` modes, or they cannot be found, the
+        peaks are left untied and a warning says why.
+
+        Parameters
+        ----------
+        frf : FrequencyResponse
+            From :meth:`frf`.
+        dof : int, optional
+            Degree of freedom j (0, 1, 2 = x, y, z; 3, 4, 5 = rotations).
+
+        Returns
+        -------
+        list of FrfPeak
+            Ascending in frequency; ``mode_index`` indexes :meth:`modes` ``("dsm", fmax=top)``.
+        """
+        top = float(np.max(frf.frequencies))
+        modes: Modes | None = None
+        if top > 0:
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", ModelValidityWarning)
+                    modes = self.modes("dsm", fmax=top)
+            except (InvalidInputError, ConvergenceError) as exc:
+                warnings.warn(
+                    f"FRF peaks not tied to natural frequencies: {exc}",
+                    ModelValidityWarning,
+                    stacklevel=2,
+                )
+        return frf_peaks(frf, modes, dof=dof)
+
     def frf_table(
         self,
         *,
@@ -696,8 +816,6 @@ class PoseAnalysis:
         dict
             As :func:`frf_data`.
         """
-        from scipy.signal import find_peaks
-
         fmin, fmax = _check_frf_options(self.robot, n, dof, max_frequencies, fmin, fmax)
         lo, hi = self.frf_band
         lo = lo if fmin is None else fmin
@@ -706,18 +824,20 @@ class PoseAnalysis:
             raise InvalidInputError(f"--fmin/--fmax: expected 0 <= fmin < fmax, got {lo}, {hi}")
         frf = self.frf(np.linspace(lo, hi, n), damping=damping, max_frequencies=max_frequencies)
         h = frf.receptance[:, dof, dof]
-        mag = np.abs(h)
-        peaks, _ = find_peaks(np.log10(mag), prominence=FRF_PEAK_PROMINENCE)
+        peaks = self.frf_peaks(frf, dof=dof)
         return {
             "robot": self.robot.name,
             "pose": self.pose.as_array(),
             "dof": dof,
             "damping": damping,
+            "prominence": FRF_PEAK_PROMINENCE,
             "frequencies": frf.frequencies,
             "receptance": {"real": h.real, "imag": h.imag},
-            "magnitude": mag,
-            "peak_frequencies": frf.frequencies[peaks],
-            "peak_magnitudes": mag[peaks],
+            "magnitude": np.abs(h),
+            "phase": frf.phase(dof),
+            "peak_frequencies": np.array([pk.frequency for pk in peaks]),
+            "peak_magnitudes": np.array([pk.magnitude for pk in peaks]),
+            "peaks": [pk.as_dict() for pk in peaks],
         }
 
 
@@ -741,6 +861,7 @@ def modes_data(
     n_modes: int | None = 12,
     fmax: float | None = None,
     max_modes: int = MAX_MODES,
+    platform_modes: int | None = None,
 ) -> dict[str, Any]:
     """Natural frequencies by the four methods (the data behind ``cdpr-fast modes``).
 
@@ -754,23 +875,28 @@ def modes_data(
         Only modes below this frequency [Hz] (at most :data:`MAX_FREQUENCY_HZ`).
     max_modes : int, optional
         Most DSM modes (default :data:`cdpr_fast.dynamics.MAX_MODES`, ``--max-modes``).
+    platform_modes : int, optional
+        Also the first this many platform modes of the DSM and the static modes paired with
+        them (``--platform-modes``).
 
     Returns
     -------
     dict
-        ``methods[method]`` with ``frequencies`` [Hz], ``multiplicity``, ``labels`` (one per
-        frequency) and ``cable_energy_share``; empty lists when no mode lies below ``fmax``.
+        As :meth:`PoseAnalysis.modes_table`.
 
     Raises
     ------
     InvalidInputError
-        ``n_modes`` not a positive integer or above ``max_modes``, ``fmax`` not in
-        ``(0, MAX_FREQUENCY_HZ]`` (checked before the statics are solved), or more than
-        ``max_modes`` DSM modes below ``fmax``.
+        ``n_modes`` or ``platform_modes`` not a positive integer or above ``max_modes``,
+        ``fmax`` not in ``(0, MAX_FREQUENCY_HZ]`` (checked before the statics are solved), or
+        more than ``max_modes`` DSM modes below ``fmax``.
+    ConvergenceError
+        ``max_modes`` DSM modes hold fewer than ``platform_modes`` platform modes while the
+        modes above could hold more.
     """
-    _check_modes_options(n_modes, fmax, max_modes)  # before the solve
+    _check_modes_options(n_modes, fmax, max_modes, platform_modes)  # before the solve
     return PoseAnalysis.solve(robot, pose).modes_table(
-        n_modes=n_modes, fmax=fmax, max_modes=max_modes
+        n_modes=n_modes, fmax=fmax, max_modes=max_modes, platform_modes=platform_modes
     )
 
 
@@ -807,8 +933,13 @@ def frf_data(
     -------
     dict
         ``frequencies`` (n,) [Hz], ``receptance`` (``real``, ``imag``) and ``magnitude`` (n,)
-        of ``H_jj`` [m/N or rad/(N m)], ``peak_frequencies`` [Hz] and ``peak_magnitudes``
-        (empty when no peak lies in the band).
+        of ``H_jj`` [m/N or rad/(N m)], its ``phase`` (n,) in [−π, 0] [rad],
+        ``peak_frequencies`` [Hz] and ``peak_magnitudes`` (empty when no peak lies in the
+        band), and ``peaks``: per peak ``frequency``, ``magnitude``, ``phase``, the DSM mode
+        it is tied to (``mode_index``, 0-based among the DSM modes below ``fmax``;
+        ``mode_frequency`` [Hz]), its ``label`` (``"platform"``/``"cable"``) and
+        ``direction`` (None when not known; see :func:`cdpr_fast.dynamics.frf_peaks`).
+        ``prominence`` is that of the peaks [decades of ``|H_jj|``].
 
     Raises
     ------

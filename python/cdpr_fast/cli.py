@@ -84,6 +84,9 @@ __all__ = [
 EXIT_INTERRUPTED = 130
 """Exit code after Ctrl-C (128 + SIGINT, as shells report it)."""
 
+DEFAULT_PLATFORM_MODES = 6
+"""Platform modes of ``cdpr-fast modes`` without ``--n-modes``/``--fmax``/``--platform-modes``."""
+
 
 @contextmanager
 def progress_bar(
@@ -217,10 +220,29 @@ def _cmd_stiffness(
 
 
 def _cmd_modes(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    plain = args.n_modes is not None or args.fmax is not None
     n_modes = args.n_modes
-    if n_modes is None and args.fmax is None:
-        n_modes = 12
-    d = modes_data(robot, pose, n_modes=n_modes, fmax=args.fmax, max_modes=args.max_modes)
+    if not plain:
+        n_modes = 12  # the JSON keeps the plain list of the 12 lowest of each method
+    platform_modes = args.platform_modes
+    if platform_modes is None and not plain:
+        platform_modes = DEFAULT_PLATFORM_MODES
+    d = modes_data(
+        robot,
+        pose,
+        n_modes=n_modes,
+        fmax=args.fmax,
+        max_modes=args.max_modes,
+        platform_modes=platform_modes,
+    )
+    parts = [_modes_list_text(robot, pose, d, args)] if plain else []
+    if platform_modes is not None:
+        parts.append(_platform_modes_text(robot, pose, d["platform_modes"]))
+    return d, "\n\n".join(parts)
+
+
+def _modes_list_text(robot: Robot, pose: Pose, d: dict[str, Any], args: argparse.Namespace) -> str:
+    """The plain list: the lowest modes of each method side by side."""
     ms = d["methods"]
     rows_n = max(len(ms[m]["frequencies"]) for m in MODE_METHODS)
     rows = []
@@ -252,11 +274,83 @@ def _cmd_modes(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict
         )
     else:
         summary += "; no platform mode among them (raise --n-modes or --fmax)"
-    text = (
+    return (
         f"{robot.name}: natural frequencies [Hz] at pose "
         f"{np.round(pose.as_array(), 6).tolist()}\n" + _table(head, rows, ".5g") + "\n" + summary
     )
-    return d, text
+
+
+def _platform_modes_text(robot: Robot, pose: Pose, pm: dict[str, Any]) -> str:
+    """The first platform modes of the DSM, the cable modes around them, the paired modes."""
+    dsm = pm["dsm"]
+    k = pm["platform_modes"]
+    threshold, band = dsm["platform_threshold"], dsm["cable_band"]
+    statics = [m for m in MODE_METHODS if m != "dsm"]
+    partner = {m: {p["index_b"]: (p["index_a"], p["mac"]) for p in pm["pairs"][m]} for m in statics}
+    rows = []
+    for i, f in enumerate(dsm["frequencies"]):
+        near = dsm["nearby_cable_modes"][i]
+        n_near = len(near["number"])
+        cable = "none"
+        if n_near:
+            lo, hi = min(near["frequency"]), max(near["frequency"])
+            cable = f"{n_near} in {lo:.4g}–{hi:.4g} Hz, share <= {max(near['platform_share']):.2f}"
+        row: list[Any] = [
+            i + 1,
+            int(dsm["mode_numbers"][i]),
+            float(f),
+            dsm["direction"][i],
+            f"{float(dsm['platform_share'][i]):.3f}",
+            cable,
+        ]
+        for m in statics:
+            if i in partner[m]:
+                j, mac = partner[m][i]
+                row.append(float(pm["statics"][m]["frequencies"][j]))
+                if m == "spring":
+                    row.append(f"{mac:.3f}")
+            else:
+                row += ["–", "–"] if m == "spring" else ["–"]
+        rows.append(row)
+    head = ["#", "DSM #", "DSM [Hz]", "direction", "platform share", f"cable modes ±{band:.0%}"]
+    head += ["spring [Hz]", "MAC", "spring-geom. [Hz]", "sag-static [Hz]"]
+    title = (
+        f"{robot.name}: first {k} platform mode{'s' if k != 1 else ''} of the DSM (platform "
+        f"share > {threshold:g}), "
+        f"at pose {np.round(pose.as_array(), 6).tolist()}"
+    )
+    lines = [title, _table(head, rows, ".5g")] if rows else [title]
+    spring = pm["statics"]["spring"]
+    pairs = pm["pairs"]["spring"]
+    if pairs:
+        lines.append("spring ↔ DSM (one to one by the MAC of the platform motions):")
+        lines += [
+            f"  spring {p['frequency_a']:.4g} Hz ↔ DSM {p['frequency_b']:.4g} Hz "
+            f"({p['direction']}), MAC {p['mac']:.3f}"
+            for p in pairs
+        ]
+    paired = {p["index_a"] for p in pairs}
+    lone = [
+        f"{float(f):.4g} Hz ({spring['direction'][j]})"
+        for j, f in enumerate(spring["frequencies"])
+        if j not in paired
+    ]
+    n = len(dsm["frequencies"])
+    if lone and n < k:  # the search covered every platform mode of the DSM
+        lines.append(
+            "spring modes with no DSM platform mode (the DSM spreads their motion over cable "
+            "modes): " + ", ".join(lone)
+        )
+    elif lone:
+        lines.append("spring modes not paired with the DSM modes listed: " + ", ".join(lone))
+    if n < k:
+        lines.append(
+            (f"only {n} DSM mode{'s' if n != 1 else ''}" if n else "no DSM mode")
+            + f" with a platform share above {threshold:g}: none above "
+            f"{dsm['search_top']:.4g} Hz has more than {dsm['residual_share']:.2g} "
+            "(mass completeness, docs/dynamics.md#platform-modes)"
+        )
+    return "\n".join(lines)
 
 
 def _opts_modes(p: argparse.ArgumentParser) -> None:
@@ -264,13 +358,22 @@ def _opts_modes(p: argparse.ArgumentParser) -> None:
         "--n-modes",
         type=int,
         default=None,
-        help="lowest modes per method (default 12; at most --max-modes)",
+        help="the plain list of the lowest modes per method (at most --max-modes)",
     )
     p.add_argument(
         "--fmax",
         type=float,
         default=None,
-        help=f"only modes below FMAX [Hz] (at most {MAX_FREQUENCY_HZ:g} Hz)",
+        help=f"the plain list of the modes below FMAX [Hz] (at most {MAX_FREQUENCY_HZ:g} Hz)",
+    )
+    p.add_argument(
+        "--platform-modes",
+        type=int,
+        default=None,
+        metavar="K",
+        help=f"the first K platform modes of the DSM, the cable modes around them and the "
+        f"static models' modes paired with them (the default view, K = "
+        f"{DEFAULT_PLATFORM_MODES}, when neither --n-modes nor --fmax is given)",
     )
     _opt_max_modes(p)
 
@@ -302,19 +405,39 @@ def _cmd_frf(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[s
     )
     name = ["x", "y", "z", "rx", "ry", "rz"][d["dof"]]
     unit = "m/N" if d["dof"] < 3 else "rad/(N m)"
-    rows = [
-        [i + 1, float(f), float(m)]
-        for i, (f, m) in enumerate(zip(d["peak_frequencies"], d["peak_magnitudes"], strict=True))
-    ]
+    peaks = d["peaks"]
+    with_direction = any(pk["direction"] is not None for pk in peaks)
+    rows = []
+    for i, pk in enumerate(peaks):
+        tied = pk["mode_index"] is not None
+        row: list[Any] = [
+            i + 1,
+            float(pk["frequency"]),
+            float(pk["magnitude"]),
+            f"{pk['phase']:.3f}",
+            pk["mode_index"] + 1 if tied else "–",
+            float(pk["mode_frequency"]) if tied else "–",
+            pk["label"] if tied else "none",
+        ]
+        if with_direction:
+            row.append(pk["direction"] or "")
+        rows.append(row)
+    head = ["#", "frequency [Hz]", f"|H| [{unit}]", "phase [rad]", "DSM mode #", "mode [Hz]"]
+    head += ["mode", "direction"] if with_direction else ["mode"]
     f = d["frequencies"]
     text = (
         f"{robot.name}: peaks of |H_{name}{name}| (DSM, loss factor {d['damping']:g}) from "
         f"{f[0]:.4g} to {f[-1]:.4g} Hz, {f.size} points, at pose "
-        f"{np.round(pose.as_array(), 6).tolist()}\n"
-        + _table(["#", "frequency [Hz]", f"|H| [{unit}]"], rows, ".5g")
+        f"{np.round(pose.as_array(), 6).tolist()}\n" + _table(head, rows, ".5g")
     )
     if not rows:
         text += f"\nno peak of |H_{name}{name}| lies in the band"
+    else:
+        n_plat = sum(pk["label"] == "platform" for pk in peaks)
+        text += (
+            f"\n{n_plat} of {len(peaks)} peaks are platform modes (each peak is tied to the DSM "
+            "mode within its half-power band with the largest modal term; # from the lowest)"
+        )
     return d, text
 
 
@@ -541,7 +664,7 @@ COMMANDS: dict[str, tuple[str, Command]] = {
     "statics": ("tensions and unstrained lengths, catenary vs spring", _cmd_statics),
     "stiffness": ("6x6 Cartesian stiffness of the three models", _cmd_stiffness),
     "modes": ("natural frequencies: spring, spring-geometric, sag-static, DSM", _cmd_modes),
-    "frf": ("receptance |H_jj| of the DSM model and its peaks", _cmd_frf),
+    "frf": ("receptance H_jj of the DSM model: its peaks, tied to natural frequencies", _cmd_frf),
     "workspace": ("sweep a grid of poses and summarise the maps", _cmd_workspace),
     "report": ("write a self-contained HTML report with figures", _cmd_report),
 }

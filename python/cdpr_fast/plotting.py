@@ -13,7 +13,7 @@ receptances in m/N (translations) or rad/(N m) (rotations).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -23,16 +23,19 @@ from .errors import InvalidInputError
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-    from .dynamics import FrequencyResponse, Modes
+    from .dynamics import FrequencyResponse, FrfPeak, Modes
     from .robot import Robot
     from .statics import PoseErrorResult, StaticsResult
 
 __all__ = [
+    "MODE_SCALE_FRACTION",
     "QUANTITY_UNITS",
     "plot_frequencies",
     "plot_frf",
+    "plot_mode",
     "plot_pose_error",
     "plot_robot",
+    "plot_tensions",
     "plot_workspace_slice",
 ]
 
@@ -44,6 +47,8 @@ DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
 QUANTITY_UNITS: dict[str, str] = {
     "first_frequency_dsm": "Hz",
     "first_frequency_spring": "Hz",
+    "first_platform_frequency_dsm": "Hz",
+    "cable_modes_near_first_platform_mode": "-",
     "pose_error_catenary": "m",
     "pose_error_spring": "m",
     "min_translational_stiffness": "N/m",
@@ -273,7 +278,15 @@ def plot_pose_error(
     ax.set_ylabel(f"{name} [{'mrad' if rot else 'mm'}]")
     ax.axhline(0.0, color="0.7", lw=0.6)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    # Above the axes, off the curves (which cross each other anywhere inside).
+    ax.legend(
+        fontsize=8,
+        loc="lower center",
+        bbox_to_anchor=(0.5, 1.01),
+        ncol=2,
+        borderaxespad=0.0,
+        frameon=False,
+    )
     return ax
 
 
@@ -346,81 +359,328 @@ def plot_frequencies(
 
 def plot_frf(
     frf: FrequencyResponse,
-    ax: Axes | None = None,
+    ax: Axes | Sequence[Axes] | None = None,
     *,
     dof: int = 2,
     modes: Modes | ArrayLike | None = None,
+    peaks: Sequence[FrfPeak] | None = None,
 ) -> Axes:
-    """Magnitude of the direct receptance ``|H_jj|`` on a log scale, natural frequencies marked.
+    """Direct receptance ``|H_jj|`` on a log scale (and its phase), natural frequencies marked.
 
     Parameters
     ----------
     frf : FrequencyResponse
         From :func:`cdpr_fast.dynamics.frequency_response`.
-    ax : matplotlib.axes.Axes, optional
+    ax : matplotlib.axes.Axes or (Axes, Axes), optional
+        Axes of the magnitude; with two axes ``(magnitude, phase)`` the phase of ``H_jj``
+        [rad] is drawn on the second (between −π and 0 for a direct receptance; its x tick
+        labels carry the frequency, the magnitude's are hidden). New axes if None.
     dof : int, optional
         Platform degree of freedom j: 0, 1, 2 = x, y, z; 3, 4, 5 = rotations about x, y, z.
     modes : Modes or array_like, optional
-        Natural frequencies to mark with vertical lines [Hz]: a
-        :class:`~cdpr_fast.dynamics.Modes` (platform modes blue, cable modes red, dotted) or
-        plain frequencies (grey).
+        Natural frequencies to mark with vertical lines [Hz] (on both axes): a
+        :class:`~cdpr_fast.dynamics.Modes`, its platform modes solid blue, its cable modes
+        thin dashed red (:attr:`~cdpr_fast.dynamics.Modes.labels`), or plain frequencies
+        (grey, dotted). The lines are one collection, in the order of the frequencies inside
+        the band.
+    peaks : sequence of FrfPeak, optional
+        Peaks from :func:`cdpr_fast.dynamics.frf_peaks` to mark on the curve: a blue circle
+        for a peak tied to a platform mode, a red triangle for a cable mode, a grey cross
+        when untied.
 
     Returns
     -------
     matplotlib.axes.Axes
-        x: frequency [Hz]; y: ``|H_jj|`` [m/N or rad/(N m)].
+        The magnitude axes: x frequency [Hz], y ``|H_jj|`` [m/N or rad/(N m)]. The legend
+        stands above them, outside the data.
 
     Raises
     ------
     InvalidInputError
-        ``dof`` out of range.
+        ``dof`` out of range, or ``ax`` neither one Axes nor two.
     """
     ndof = frf.receptance.shape[1]
     if not isinstance(dof, (int, np.integer)) or not 0 <= dof < ndof:
         raise _invalid("dof", f"expected an integer in [0, {ndof - 1}], got {dof!r}")
+    phase_ax: Axes | None = None
     if ax is None:
-        ax = _new_axes()
-    h = np.abs(frf.receptance[:, dof, dof])
+        mag_ax = _new_axes()
+    elif hasattr(ax, "semilogy"):
+        mag_ax = cast("Axes", ax)
+    else:  # a pair: a list, a tuple or the array of plt.subplots(2)
+        pair = list(np.asarray(ax, dtype=object).reshape(-1))
+        if len(pair) != 2 or not all(hasattr(a, "semilogy") for a in pair):
+            raise _invalid("ax", f"expected one Axes or two (magnitude, phase), got {ax!r}")
+        mag_ax, phase_ax = pair[0], pair[1]
+    h = frf.receptance[:, dof, dof]
+    f_all = np.asarray(frf.frequencies, dtype=float)
     name = DOF_NAMES[dof]
-    ax.semilogy(frf.frequencies, h, color="k", lw=1.0, label=f"|H_{name}{name}|")
+    unit = "m/N" if dof < 3 else "rad/(N m)"
+    mag_ax.semilogy(f_all, np.abs(h), color="k", lw=1.0, label=f"|H_{name}{name}|")
+    if phase_ax is not None:
+        phase_ax.plot(f_all, np.angle(h), color="k", lw=1.0)
+    from matplotlib.lines import Line2D
+
+    handles: list[Any] = [Line2D([], [], color="k", lw=1.0, label=f"|H_{name}{name}|")]
     if modes is not None:
         from .dynamics import Modes
 
         if isinstance(modes, Modes):
             f = np.asarray(modes.frequencies, dtype=float)
-            lab = np.array(modes.labels)
-            colors = np.where(lab == "platform", PLATFORM_COLOR, CABLE_COLOR)
+            plat = np.array(modes.labels) == "platform"
         else:
             f = np.asarray(modes, dtype=float).reshape(-1)
-            colors = np.full(f.size, "0.5")
-        fmin, fmax = float(np.min(frf.frequencies)), float(np.max(frf.frequencies))
-        inside = (f >= fmin) & (f <= fmax)
-        ax.vlines(
-            f[inside],
-            0.0,
-            1.0,
-            colors=[str(c) for c in colors[inside]],
-            lw=0.6,
-            linestyles=":",
-            alpha=0.8,
-            transform=ax.get_xaxis_transform(),
-        )
-        if isinstance(modes, Modes):
-            from matplotlib.lines import Line2D
-
-            handles, _ = ax.get_legend_handles_labels()
-            handles += [
-                Line2D([], [], color=PLATFORM_COLOR, lw=0.8, ls=":", label="platform mode"),
-                Line2D([], [], color=CABLE_COLOR, lw=0.8, ls=":", label="cable mode"),
+            plat = None
+        inside = (f >= f_all.min()) & (f <= f_all.max())
+        styles: list[tuple[str, float, Any]]  # colour, line width, line style
+        if plat is None:
+            styles = [("0.5", 0.6, ":")] * int(inside.sum())
+        else:
+            styles = [
+                (PLATFORM_COLOR, 1.0, "-") if p else (CABLE_COLOR, 0.5, "--") for p in plat[inside]
             ]
-            ax.legend(handles=handles, fontsize=8)
-    if ax.get_legend() is None:
-        ax.legend(fontsize=8)
-    unit = "m/N" if dof < 3 else "rad/(N m)"
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel(f"|H_{name}{name}| [{unit}]")
-    ax.set_xlim(float(np.min(frf.frequencies)), float(np.max(frf.frequencies)))
-    ax.grid(True, which="both", alpha=0.25)
+        for axis in (mag_ax, phase_ax):
+            if axis is None:
+                continue
+            lines = axis.vlines(
+                f[inside],
+                0.0,
+                1.0,
+                colors=[s[0] for s in styles],
+                linewidths=[s[1] for s in styles],
+                alpha=0.75,
+                transform=axis.get_xaxis_transform(),
+                zorder=1,
+            )
+            lines.set_linestyle([s[2] for s in styles])  # one style per line
+        if plat is not None:
+            handles += [
+                Line2D([], [], color=PLATFORM_COLOR, lw=1.0, ls="-", label="platform mode"),
+                Line2D([], [], color=CABLE_COLOR, lw=0.5, ls="--", label="cable mode"),
+            ]
+        else:
+            handles.append(Line2D([], [], color="0.5", lw=0.6, ls=":", label="natural frequency"))
+    if peaks:
+        kinds = {
+            "platform": ("o", PLATFORM_COLOR, "peak (platform mode)"),
+            "cable": ("v", CABLE_COLOR, "peak (cable mode)"),
+            None: ("x", "0.4", "peak (no mode)"),
+        }
+        for label, (marker, color, text) in kinds.items():
+            sel = [p for p in peaks if (p.label if p.label in kinds else None) == label]
+            if not sel:
+                continue
+            style: dict[str, Any] = {
+                "ls": "none",
+                "marker": marker,
+                "ms": 4,
+                "mfc": color,
+                "mec": "k",
+                "mew": 0.4,
+            }
+            mag_ax.plot([p.frequency for p in sel], [p.magnitude for p in sel], **style, zorder=3)
+            if phase_ax is not None:
+                phase_ax.plot([p.frequency for p in sel], [p.phase for p in sel], **style)
+            handles.append(Line2D([], [], color=color, label=text, **style))
+    mag_ax.set_ylabel(f"|H_{name}{name}| [{unit}]")
+    mag_ax.set_xlim(float(f_all.min()), float(f_all.max()))
+    mag_ax.grid(True, which="both", alpha=0.25)
+    if phase_ax is None:
+        mag_ax.set_xlabel("frequency [Hz]")
+    else:
+        mag_ax.tick_params(labelbottom=False)
+        phase_ax.set_xlim(float(f_all.min()), float(f_all.max()))
+        phase_ax.set_ylim(-np.pi - 0.25, 0.25)
+        phase_ax.set_yticks([-np.pi, -np.pi / 2, 0.0], ["−π", "−π/2", "0"])
+        phase_ax.set_xlabel("frequency [Hz]")
+        phase_ax.set_ylabel(f"phase of H_{name}{name} [rad]")
+        phase_ax.grid(True, alpha=0.25)
+    mag_ax.legend(
+        handles=handles,
+        fontsize=8,
+        loc="lower center",
+        bbox_to_anchor=(0.5, 1.01),
+        ncol=min(len(handles), 6),
+        borderaxespad=0.0,
+        frameon=False,
+    )
+    return mag_ax
+
+
+def plot_tensions(robot: Robot, statics: StaticsResult, ax: Axes | None = None) -> Axes:
+    """Each cable's tension at both ends against its bounds, as grouped bars.
+
+    Parameters
+    ----------
+    robot : Robot
+    statics : StaticsResult
+        Inverse statics of ``robot`` (:func:`cdpr_fast.statics.inverse_statics`).
+    ax : matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        x: the cables; y: tension [N]. Per cable, a blue bar for the tension at the platform
+        attachment ``τ_B`` and an orange one for the tension at the exit point ``τ_A`` (the
+        same for a straight spring cable), the lower bound ``τ_min`` (which ``τ_B`` must
+        reach) a dashed black tick over the pair and the upper bound ``τ_max`` (which ``τ_A``
+        must not pass) a solid one (not drawn when infinite). The legend stands above the
+        axes.
+
+    Raises
+    ------
+    InvalidInputError
+        ``statics`` is not a statics result of ``robot``'s cables.
+    """
+    from .statics import StaticsResult
+
+    if not isinstance(statics, StaticsResult):
+        raise _invalid("statics", f"expected a StaticsResult, got {type(statics).__name__}")
+    tb = np.asarray(statics.tensions, dtype=float).reshape(-1)
+    ta = np.asarray(statics.tensions_exit, dtype=float).reshape(-1)
+    if tb.size != robot.m or ta.size != robot.m:
+        raise _invalid("statics", f"expected {robot.m} cable tensions, got {tb.size}")
+    lo = np.broadcast_to(np.asarray(robot.tension_min, dtype=float), (robot.m,))
+    hi = np.broadcast_to(np.asarray(robot.tension_max, dtype=float), (robot.m,))
+    if ax is None:
+        ax = _new_axes()
+    x = np.arange(robot.m)
+    w = 0.38
+    ax.bar(x - w / 2, tb, w, color=PLATFORM_COLOR, label="τ_B at the platform")
+    ax.bar(x + w / 2, ta, w, color="C1", label="τ_A at the exit point")
+    ax.hlines(lo, x - 0.48, x + 0.48, colors="k", linestyles="--", lw=1.2, label="τ_min")
+    finite = np.isfinite(hi)
+    if finite.any():
+        ax.hlines(hi[finite], x[finite] - 0.48, x[finite] + 0.48, colors="k", lw=1.6, label="τ_max")
+    values = np.concatenate([tb, ta, lo, hi[finite]])
+    values = values[np.isfinite(values)]
+    top = float(values.max()) if values.size else 1.0
+    ax.set_ylim(0.0, 1.06 * top if top > 0 else 1.0)
+    ax.set_xticks(x)
+    ax.set_xticklabels(list(robot.cable_names))
+    ax.set_xlim(-0.6, robot.m - 0.4)
+    ax.set_xlabel("cable")
+    ax.set_ylabel("tension [N]")
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(
+        fontsize=8,
+        loc="lower center",
+        bbox_to_anchor=(0.5, 1.01),
+        ncol=4,
+        borderaxespad=0.0,
+        frameon=False,
+    )
+    return ax
+
+
+MODE_SCALE_FRACTION = 0.1
+"""Default exaggeration of :func:`plot_mode`: its largest displacement is drawn as this fraction
+of the robot's size (the largest side of the bounding box of its exit points and cables)."""
+
+
+def plot_mode(
+    robot: Robot,
+    modes: Modes,
+    k: int,
+    *,
+    statics: StaticsResult,
+    ax: Axes | None = None,
+    scale: float | None = None,
+    n: int = 51,
+) -> Axes:
+    """Draw natural mode ``k`` in 3D: platform displaced, cables deflected, exaggerated.
+
+    The cables' shapes come from :func:`cdpr_fast.cable_modes.cable_shapes` (the closed-form
+    solution behind the cable DSM, docs/dynamics.md#cable-mode-shapes): the platform moves by
+    its mode shape, each cable by its deflection along the arc. Undeformed robot in light grey.
+
+    Parameters
+    ----------
+    robot : Robot
+    modes : Modes
+        From :func:`cdpr_fast.dynamics.natural_frequencies` at ``statics``.
+    k : int
+        Index of the mode in ``modes.frequencies`` (0-based).
+    statics : StaticsResult
+        The catenary statics solution the modes were computed at.
+    ax : mpl_toolkits.mplot3d.Axes3D, optional
+        3D axes to draw on (``projection="3d"``); new ones if None.
+    scale : float, optional
+        Exaggeration of the displacements [-] (a mode's amplitude is arbitrary: the platform's
+        shape is mass-normalised, a pure cable mode's largest displacement is 1 m). Default:
+        the largest displacement is drawn as :data:`MODE_SCALE_FRACTION` of the robot's size.
+        The factor used is stated in the title.
+    n : int, optional
+        Points per cable.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.Axes3D
+        Axes in m (world frame, z up), equal aspect.
+
+    Raises
+    ------
+    InvalidInputError
+        ``ax`` not a 3D Axes, a bad ``scale``, or what
+        :func:`~cdpr_fast.cable_modes.cable_shapes` refuses.
+    """
+    from .cable_modes import cable_shapes
+    from .statics import StaticsResult
+
+    if not isinstance(statics, StaticsResult):
+        raise _invalid("statics", f"expected a StaticsResult, got {type(statics).__name__}")
+    if ax is not None and getattr(ax, "name", "") != "3d":
+        raise _invalid("ax", "plot_mode needs 3D axes (add_subplot(projection='3d'))")
+    if scale is not None:
+        scale = float(np.asarray(scale, dtype=float))
+        if not (np.isfinite(scale) and scale > 0):
+            raise _invalid("scale", f"expected a finite factor > 0, got {scale!r}")
+    shapes = cable_shapes(robot, statics, modes, k, n=n)
+    if ax is None:
+        ax = _new_axes("3d")
+    ax3: Any = ax  # mpl_toolkits.mplot3d.Axes3D (its 3D methods are untyped)
+    a = robot.exit_points
+    b = statics.pose.transform(robot.attachments)
+    db = shapes.displacement[:, -1, :]  # the attachments' motion δB
+    pts0 = shapes.points
+    box = np.concatenate([a, b, pts0.reshape(-1, 3)])
+    size = float((box.max(axis=0) - box.min(axis=0)).max())
+    peak = float(np.linalg.norm(shapes.displacement, axis=-1).max())
+    if scale is None:
+        scale = MODE_SCALE_FRACTION * size / peak if peak > 0 else 1.0
+    pts1 = pts0 + scale * shapes.displacement
+    for i in range(robot.m):
+        ax3.plot(*pts0[i].T, color="0.8", lw=0.8, label="undeformed" if i == 0 else None)
+        ax3.plot(*pts1[i].T, color=CABLE_COLOR, lw=1.2, label="cables" if i == 0 else None)
+    ax3.scatter(*a.T, color="k", marker="^", s=18, label="exit points A")
+    phi = np.asarray(modes.mode_shapes[k], dtype=float)
+    if robot.platform.kind == "point":
+        p0 = statics.pose.position
+        ax3.scatter(*p0, color="0.8", s=30)
+        ax3.scatter(*(p0 + scale * phi[:3]), color=PLATFORM_COLOR, s=40, label="platform")
+    else:
+        b1 = b + scale * db
+        for i, j in _platform_edges(b):
+            ax3.plot(*np.stack([b[i], b[j]]).T, color="0.8", lw=1.0)
+            ax3.plot(*np.stack([b1[i], b1[j]]).T, color=PLATFORM_COLOR, lw=1.5)
+        ax3.scatter(*b1.T, color=PLATFORM_COLOR, s=10, label="platform attachments B")
+    pts = np.concatenate([box, pts1.reshape(-1, 3)])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    span = np.maximum(hi - lo, 1e-3 * max(float((hi - lo).max()), 1e-9))
+    ax3.set_xlim(lo[0], hi[0])
+    ax3.set_ylim(lo[1], hi[1])
+    ax3.set_zlim(lo[2], hi[2])
+    ax3.set_box_aspect(tuple(span))
+    ax3.set_xlabel("x [m]")
+    ax3.set_ylabel("y [m]")
+    ax3.set_zlabel("z [m]")
+    kk = int(k)
+    ax3.set_title(
+        f"{robot.name}: mode {kk}, {float(modes.frequencies[kk]):.4g} Hz "
+        f"({modes.labels[kk]}), displacements × {scale:.3g}",
+        fontsize=9,
+    )
+    ax3.legend(fontsize=7, loc="upper left")
     return ax
 
 

@@ -51,13 +51,14 @@ from .analysis import (
     status_counts,
     workspace_maps,
 )
-from .dynamics import Modes
+from .dynamics import FrfPeak, Modes
 from .errors import CdprError, InvalidInputError
 from .plotting import (
     plot_frequencies,
     plot_frf,
     plot_pose_error,
     plot_robot,
+    plot_tensions,
     plot_workspace_slice,
 )
 from .pose import Pose
@@ -81,10 +82,12 @@ REPORT_FILES = (
     "index.html",
     "report.json",
     "robot.png",
+    "tensions.png",
     "pose_error.png",
     "frequencies.png",
     "frf.png",
     "workspace_frequency.png",
+    "workspace_cable_modes.png",
     "workspace_pose_error.png",
 )
 """Every file a report may write (besides :data:`MANIFEST`); a re-run replaces or removes these
@@ -105,6 +108,7 @@ tr.platform td { background: #eef5fc; }
 img { max-width: 100%; border: 1px solid #eee; }
 .figs { display: flex; flex-wrap: wrap; gap: 1em; }
 .figs figure { margin: 0; flex: 1 1 480px; }
+.figs figure.wide { flex-basis: 100%; }
 figcaption { font-size: 85%; color: #555; }
 .note { background: #fff8e5; border-left: 4px solid #f0ad4e; padding: .4em .8em; margin: .5em 0; }
 code { background: #f4f4f4; padding: 0 .2em; }
@@ -164,12 +168,16 @@ class _Page:
     def add(self, text: str) -> None:
         self.parts.append(text)
 
-    def figure(self, fig: Figure, name: str, caption: str) -> str:
-        """Save ``fig`` as ``name`` beside the page; return its ``<figure>`` element."""
+    def figure(self, fig: Figure, name: str, caption: str, *, wide: bool = False) -> str:
+        """Save ``fig`` as ``name`` beside the page; return its ``<figure>`` element.
+
+        A ``wide`` figure takes a row of the page to itself.
+        """
         fig.savefig(self.out / name, dpi=DPI)
         self.files.append(name)
+        cls = ' class="wide"' if wide else ""
         return (
-            f'<figure><img src="{_e(name)}" alt="{_e(caption)}">'
+            f'<figure{cls}><img src="{_e(name)}" alt="{_e(caption)}">'
             f"<figcaption>{_e(caption)}</figcaption></figure>"
         )
 
@@ -561,6 +569,15 @@ def write_report(
                 "robot.png",
                 "Cables as elastic catenaries (solid) and straight chords (dashed).",
             )
+            fig = _new_figure(max(6.0, 0.55 * robot.m + 2.5), 3.6)
+            plot_tensions(robot, an.catenary, fig.add_subplot())
+            fig_tensions = page.figure(
+                fig,
+                "tensions.png",
+                "Catenary tensions [N] of each cable at the platform (τ_B) and at the exit point "
+                "(τ_A), against the bounds: τ_min [N] (dashed) applies to τ_B, τ_max [N] (solid) "
+                "to τ_A.",
+            )
             steps.step()
 
             # -- stiffness -------------------------------------------------------------------------
@@ -610,6 +627,39 @@ def write_report(
                 "frequencies": band.frequencies,
                 "labels": list(band.labels),
             }
+            pairing: dict[str, Any] | None
+            try:
+                pairing = an.mode_pairs(max_modes=max_modes)
+            except CdprError as exc:  # the table lines the modes up by index instead
+                pairing = None
+                notes.append(f"DSM platform modes not paired with the static models: {exc}")
+            else:
+                sel = pairing["dsm"]
+                data["mode_pairs"] = {
+                    "dsm": {
+                        "frequencies": sel.frequencies,
+                        "mode_numbers": sel.mode_numbers,
+                        "direction": list(sel.direction),
+                        "platform_share": sel.platform_share,
+                        "nearby_cable_modes": [
+                            {"number": c["number"], "frequency": c["frequency"]}
+                            for c in sel.nearby_cable_modes
+                        ],
+                    },
+                    "pairs": {
+                        m: [
+                            {
+                                "index": int(pr.index_a),
+                                "dsm_index": int(pr.index_b),
+                                "frequency": float(pr.frequency_a),
+                                "dsm_frequency": float(pr.frequency_b),
+                                "mac": float(pr.mac),
+                            }
+                            for pr in pairs
+                        ]
+                        for m, pairs in pairing["pairs"].items()
+                    },
+                }
             fig = _new_figure(7.0, 5.0)
             shown: dict[str, Modes] = {m: modes[m] for m in MODE_METHODS[:-1]}
             shown[f"dsm (< {f_hi:.3g} Hz)"] = band
@@ -625,13 +675,31 @@ def write_report(
             # -- FRF -------------------------------------------------------------------------------
             frf = an.frf(np.linspace(f_lo, f_hi, 3000))
             dof_z = 2
-            fig = _new_figure(9.0, 4.2)
-            plot_frf(frf, fig.add_subplot(), dof=dof_z, modes=band)
+            peaks = an.frf_peaks(frf, dof=dof_z)
+            data["frf"] = {
+                "dof": dof_z,
+                "damping": frf.damping,
+                "fmin": f_lo,
+                "fmax": f_hi,
+                "peaks": [pk.as_dict() for pk in peaks],
+            }
+            fig = _new_figure(10.0, 5.6)
+            grid = fig.add_gridspec(2, 1, height_ratios=(2.3, 1.0))
+            ax_mag = fig.add_subplot(grid[0])
+            plot_frf(
+                frf,
+                (ax_mag, fig.add_subplot(grid[1], sharex=ax_mag)),
+                dof=dof_z,
+                modes=band,
+                peaks=peaks,
+            )
             fig_frf = page.figure(
                 fig,
                 "frf.png",
-                f"Receptance |H_zz| of the DSM model (cable loss factor {frf.damping:g}); dotted "
-                "lines: DSM natural frequencies (blue platform, red cable).",
+                f"Receptance |H_zz| [m/N] of the DSM model (cable loss factor {frf.damping:g}) "
+                "and its phase [rad]; vertical lines: DSM natural frequencies, solid blue for "
+                "platform modes, thin dashed red for cable modes; markers: the peaks, tied to "
+                "a platform mode (blue circle) or a cable mode (red triangle).",
             )
             steps.step()
 
@@ -687,10 +755,11 @@ def write_report(
             + "<p>Sag: largest distance of the catenary from its chord. λ²: Irvine's parameter "
             "(sag dominates the axial compliance when it is large, λ² ≳ 1).</p>"
         )
-        page.add(_statics_section(robot, sd))
+        page.add(_statics_section(robot, sd, fig_tensions))
         page.add(_stiffness_section(robot, kd, trans))
         page.add(_pose_error_section(results, masses, fig_pe))
-        page.add(_modes_section(modes, band, f_hi, int(n_modes), fig_freq, fig_frf))
+        page.add(_modes_section(modes, band, f_hi, int(n_modes), fig_freq, pairing))
+        page.add(_frf_section(peaks, band, fig_frf, dof_z))
         page.add(f"<h2>Workspace maps</h2>{ws_html}")
         if notes:
             page.add("<h2>Warnings</h2>" + "".join(f'<p class="note">{_e(n)}</p>' for n in notes))
@@ -750,7 +819,7 @@ def _header(robot: Robot, pose: Pose, version: str) -> str:
     )
 
 
-def _statics_section(robot: Robot, sd: dict[str, Any]) -> str:
+def _statics_section(robot: Robot, sd: dict[str, Any], fig_tensions: str = "") -> str:
     c, s = sd["catenary"], sd["spring"]
     rows = []
     for i, name in enumerate(robot.cable_names):
@@ -787,6 +856,7 @@ def _statics_section(robot: Robot, sd: dict[str, Any]) -> str:
         f"at the exit point. ΔL0 = L0 catenary − L0 spring: what a controller using the spring "
         f"model commands wrong. Catenary equilibrium residual {c['residual']:.2e} N after "
         f"{c['nit']} iterations.</p>"
+        + (f'<div class="figs">{fig_tensions}</div>' if fig_tensions else "")
     )
 
 
@@ -824,40 +894,189 @@ def _pose_error_section(
     )
 
 
+def _first_platform_text(band: Modes, f_hi: float) -> str:
+    plat = [i for i, lab in enumerate(band.labels) if lab == "platform"]
+    if plat:
+        return (
+            f"The first platform-dominated DSM mode is #{plat[0] + 1} at "
+            f"{band.frequencies[plat[0]]:.4g} Hz: {plat[0]} cable mode(s) lie below it."
+        )
+    return (
+        f"No DSM mode below {f_hi:.3g} Hz is platform-dominated: "
+        f"all {band.frequencies.size} are cable modes."
+    )
+
+
+def _paired_rows(pairing: dict[str, Any]) -> tuple[list[list[Any]], list[str], str]:
+    """Rows of the mode table pairing the static models' modes with the DSM's (by MAC).
+
+    One row per selected DSM platform mode: its number among all the DSM's modes, frequency,
+    direction, platform share and the cable modes near it, then each static method's mode
+    paired with it. Returns the rows, their CSS classes and a note naming the static modes
+    with no DSM partner.
+    """
+    dsm: Modes = pairing["dsm"]
+    methods = list(pairing["pairs"])
+    by_dsm = {m: {int(p.index_b): p for p in pairs} for m, pairs in pairing["pairs"].items()}
+    f = dsm.frequencies
+    numbers = getattr(dsm, "mode_numbers", np.arange(1, f.size + 1))
+    direction = list(getattr(dsm, "direction", [""] * f.size))
+    share = getattr(dsm, "platform_share", 1.0 - np.nan_to_num(dsm.cable_energy_share))
+    nearby = tuple(getattr(dsm, "nearby_cable_modes", ()))
+    rows: list[list[Any]] = []
+    for k in range(f.size):
+        near = nearby[k] if k < len(nearby) else None
+        if near is None:
+            cables = ""
+        elif len(near) == 0:
+            cables = "none"
+        else:
+            fr = np.asarray(near["frequency"], dtype=float)
+            cables = f"{len(near)}: {fr.min():.4g}–{fr.max():.4g}"
+        row: list[Any] = [
+            str(int(numbers[k])),
+            float(f[k]),
+            direction[k] if k < len(direction) else "",
+            _num(float(share[k]), ".2f"),
+            cables,
+        ]
+        first = by_dsm[methods[0]].get(k)
+        if first is not None:
+            fs = float(first.frequency_a)
+            row += [fs, _num(float(first.mac), ".3f"), _num(100 * (f[k] / fs - 1), "+.1f")]
+        else:
+            row += ["–", "", ""]
+        for m in methods[1:]:
+            pair = by_dsm[m].get(k)
+            row.append(float(pair.frequency_a) if pair is not None else "–")
+        rows.append(row)
+    lonely = []
+    for m in methods:
+        md: Modes = pairing["statics"][m]
+        paired = {int(p.index_a) for p in pairing["pairs"][m]}
+        words = list(getattr(md, "direction", [""] * md.frequencies.size))
+        missing = [
+            f"#{i + 1} {md.frequencies[i]:.4g} Hz" + (f" ({words[i]})" if words[i] else "")
+            for i in range(md.frequencies.size)
+            if i not in paired
+        ]
+        if missing:
+            lonely.append(f"{m}: {', '.join(missing)}")
+    note = (
+        "Static-model modes with no DSM platform mode of similar shape (their motion is spread "
+        "over cable modes, or lies above the modes listed): " + "; ".join(lonely) + "."
+        if lonely
+        else "Every static-model mode has a DSM partner."
+    )
+    return rows, ["platform"] * len(rows), note
+
+
 def _modes_section(
     modes: dict[str, Modes],
     band: Modes,
     f_hi: float,
     n_modes: int,
     fig_freq: str,
-    fig_frf: str,
+    pairing: dict[str, Any] | None = None,
 ) -> str:
-    rows, classes = _modes_rows(modes, n_modes)
-    plat = [i for i, lab in enumerate(band.labels) if lab == "platform"]
-    if plat:
-        first = (
-            f"The first platform-dominated DSM mode is #{plat[0] + 1} at "
-            f"{band.frequencies[plat[0]]:.4g} Hz: {plat[0]} cable mode(s) lie below it."
-        )
-    else:
-        first = (
-            f"No DSM mode below {f_hi:.3g} Hz is platform-dominated: "
-            f"all {band.frequencies.size} are cable modes."
-        )
-    return (
+    intro = (
         "<h2>Natural frequencies</h2>"
         "<p>spring, spring-geometric, sag-static: the platform mass on the static stiffness of "
         "that model (no cable modes). DSM: the robot dynamic stiffness with sagging, vibrating "
         "cables; every mode found by the Wittrick–Williams count; a mode is labelled cable or "
         "platform by where most of its kinetic energy is.</p>"
-        + _table(
+    )
+    if pairing is None or pairing["dsm"].frequencies.size == 0:
+        rows, classes = _modes_rows(modes, n_modes)
+        table = _table(
             ["#", *(f"{m} [Hz]" for m in modes), "DSM mode", "cable energy share"],
             rows,
             ".5g",
             row_classes=classes,
         )
-        + f"<p>{_e(first)}</p>"
-        + f'<div class="figs">{fig_freq}{fig_frf}</div>'
+        after = ""
+        if pairing is not None:  # the platform-mode search found none
+            top = float(getattr(pairing["dsm"], "search_top", float("nan")))
+            where = f" up to {top:.4g} Hz" if np.isfinite(top) else ""
+            after = (
+                f'<p class="note">The DSM has no platform-dominated mode{_e(where)}: the '
+                "modes are listed by order, not paired by shape.</p>"
+            )
+    else:
+        rows, classes, note = _paired_rows(pairing)
+        others = list(pairing["pairs"])
+        table = _table(
+            [
+                "DSM #",
+                "DSM [Hz]",
+                "direction",
+                "platform share",
+                "cable modes ±10 % [Hz]",
+                f"{others[0]} [Hz]",
+                "MAC",
+                f"DSM vs {others[0]} [%]",
+                *(f"{m} [Hz]" for m in others[1:]),
+            ],
+            rows,
+            ".5g",
+            row_classes=classes,
+        )
+        n_plat = pairing["dsm"].frequencies.size
+        after = (
+            f"<p>The first {n_plat} platform modes of the DSM (DSM #: the mode's number among "
+            "all the DSM's modes, cable modes included) with the cable modes within ±10 % of "
+            "each, and on its row the mode of each static model paired with it by the MAC of "
+            "the platform motion with the platform mass (not by order). "
+            f"{_e(note)}</p>"
+        )
+    return (
+        intro
+        + table
+        + after
+        + f"<p>{_e(_first_platform_text(band, f_hi))}</p>"
+        + f'<div class="figs">{fig_freq}</div>'
+    )
+
+
+def _frf_section(peaks: Sequence[FrfPeak], band: Modes, fig_frf: str, dof: int) -> str:
+    name = "xyz"[dof] * 2 if dof < 3 else ("rx", "ry", "rz")[dof - 3] * 2
+    unit = "m/N" if dof < 3 else "rad/(N m)"
+    with_direction = any(pk.direction is not None for pk in peaks)
+    shown = list(peaks)
+    omitted = 0
+    if len(shown) > 24:  # many cable peaks: list the platform ones
+        shown = [pk for pk in peaks if pk.label == "platform"]
+        omitted = len(peaks) - len(shown)
+    rows = []
+    for pk in shown:
+        row: list[Any] = [
+            f"{pk.frequency:.5g}",
+            float(pk.magnitude),
+            _num(pk.phase, ".2f"),
+            str(pk.mode_index + 1) if pk.mode_index is not None else "–",
+            float(pk.mode_frequency),
+            pk.label or "none",
+        ]
+        if with_direction:
+            row.append(pk.direction or "")
+        rows.append(row)
+    classes = ["platform" if pk.label == "platform" else "" for pk in shown]
+    head = ["peak [Hz]", f"|H_{name}| [{unit}]", "phase [rad]", "DSM #", "mode [Hz]", "mode"]
+    if with_direction:
+        head.append("direction")
+    n_plat = sum(pk.label == "platform" for pk in peaks)
+    text = (
+        f"{len(peaks)} peaks of |H_{name}| in the band, {n_plat} of them platform modes"
+        + (f" ({omitted} cable-mode peaks not listed: see report.json)" if omitted else "")
+        + ". Peaks: scipy.signal.find_peaks on log10 |H| (prominence 0.01 decade), each tied "
+        "to the DSM mode within its half-power band (≈ η f) whose modal term is largest; the "
+        "phase passes through −π/2 at a lightly damped resonance."
+    )
+    return (
+        "<h2>Frequency response (FRF)</h2>"
+        f'<div class="figs">{fig_frf}</div>'
+        + (_table(head, rows, ".4g", row_classes=classes) if rows else "")
+        + f"<p>{_e(text)}</p>"
     )
 
 
@@ -868,12 +1087,29 @@ def _status_text(res: SweepResult) -> str:
 def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
     res_f, res_e, z = maps.frequency, maps.pose_error, maps.z
     figs = []
+    if "first_platform_frequency_dsm" in res_f.data:
+        dsm_q = "first_platform_frequency_dsm"
+        dsm_text = "first platform-dominated frequency of the DSM (left)"
+    else:
+        dsm_q = "first_frequency_dsm"
+        dsm_text = "first natural frequency of the DSM (left, cable modes included)"
+    near = "cable_modes_near_first_platform_mode"
     pairs = [
         (
             res_f,
             "workspace_frequency.png",
-            ("first_frequency_dsm", "first_frequency_spring"),
-            "First natural frequency [Hz]: DSM (left, cable modes included) and spring (right).",
+            (dsm_q, "first_frequency_spring"),
+            f"Platform frequency [Hz] on one colour scale: {dsm_text} and first natural "
+            "frequency of the spring model (right).",
+            None,
+        ),
+        (
+            res_f,
+            "workspace_cable_modes.png",
+            (near,),
+            "Cable-mode interference: the number of cable modes within ±10 % of the first "
+            "platform mode of the DSM at each pose (0: no cable mode near it).",
+            "magma_r",
         ),
         (
             res_e,
@@ -881,21 +1117,33 @@ def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
             ("pose_error_catenary", "pose_error_spring"),
             f"Norm of the position error [m] under {maps.load:g} kg added at the centre of mass, "
             "lengths of each model held: catenary (left) and spring (right) models.",
+            None,
         ),
     ]
-    for res, name, quantities, caption in pairs:
+    for res, name, quantities, caption, cmap in pairs:
         have = [q for q in quantities if q in res.data]
         if not have:
             continue
         vals = np.concatenate([np.asarray(res.data[q], dtype=float).reshape(-1) for q in have])
         vals = vals[np.isfinite(vals)]
         lims = (float(vals.min()), float(vals.max())) if vals.size else (None, None)
+        if cmap is not None and vals.size:  # a count: from 0, at least 0..1
+            lims = (0.0, max(1.0, float(vals.max())))
         fig = _new_figure(5.2 * len(have), 4.2)
         for k, q in enumerate(have):
             ax = fig.add_subplot(1, len(have), k + 1)
-            plot_workspace_slice(res, q, ax, axis="z", index=0, vmin=lims[0], vmax=lims[1])
+            plot_workspace_slice(
+                res,
+                q,
+                ax,
+                axis="z",
+                index=0,
+                vmin=lims[0],
+                vmax=lims[1],
+                cmap=cmap or "viridis",
+            )
             ax.set_title(f"{q}, z = {z:.3g} m", fontsize=9)
-        figs.append(page.figure(fig, name, caption))
+        figs.append(page.figure(fig, name, caption, wide=len(have) > 1))
     nx, ny = maps.shape
     return (
         f"<p>{nx} × {ny} poses at z = {z:.4g} m with the pose's "
