@@ -54,7 +54,7 @@ QUANTITY_UNITS: dict[str, str] = {
     "min_translational_stiffness": "N/m",
     "min_rotational_stiffness": "N m/rad",
     "max_lambda2": "-",
-    "cable_modes_below_first_platform_mode": "-",
+    "clamped_cable_modes_below_sag_static": "-",
     "max_tension": "N",
     "min_tension": "N",
     "max_delta_l0": "m",

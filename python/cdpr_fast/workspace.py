@@ -369,7 +369,7 @@ class SweepResult:
         ``max_lambda2``, ``min_translational_stiffness[_spring]`` [N/m],
         ``min_rotational_stiffness[_spring]`` [N m/rad], ``pose_error_catenary`` /
         ``pose_error_spring`` [m], ``rotation_error_*`` [rad], ``first_frequency_dsm`` /
-        ``_spring`` / ``_sag_static`` [Hz], ``cable_modes_below_first_platform_mode``.
+        ``_spring`` / ``_sag_static`` [Hz], ``clamped_cable_modes_below_sag_static``.
     grid_shape : tuple of int
         The grid's ``(nx, ny, nz)`` when the poses came from :func:`grid`, else ``()``.
     axes : dict
@@ -654,7 +654,7 @@ def _run_chunk(
     out["first_frequency_dsm"] = omega_dsm * hz
     out["first_frequency_spring"] = omega_spring * hz
     out["first_frequency_sag_static"] = omega_sag * hz
-    out["cable_modes_below_first_platform_mode"] = cable_modes
+    out["clamped_cable_modes_below_sag_static"] = cable_modes
     out["pose_error_status"] = out["pose_error_status"].astype(np.float64)
     out["frequency_status"] = freq_status.astype(np.float64)
     return out
