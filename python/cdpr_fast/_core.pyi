@@ -19,6 +19,7 @@ __all__ = [
     "catenary_spatial_batch",
     "catenary_state_batch",
     "forward_statics",
+    "forward_statics_each",
     "forward_statics_one",
     "inverse_statics",
     "inverse_statics_one",
@@ -139,6 +140,19 @@ def inverse_statics_one(
     max_iter: int = 100,
     rtol: float = 1e-12,
 ) -> StaticsCore: ...
+def forward_statics_each(
+    robot: RobotCore,
+    unstrained_lengths: _F,
+    initial_poses: _F,
+    wrench: _F,
+    added_mass: float,
+    *,
+    model: str,
+    parallel: bool = True,
+    threads: int | None = None,
+    max_iter: int = 100,
+    rtol: float = 1e-12,
+) -> dict[str, Any]: ...
 def forward_statics(
     robot: RobotCore,
     unstrained_lengths: _F,

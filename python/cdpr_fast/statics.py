@@ -13,16 +13,22 @@ Units: m, N, kg, rad. A pose is ``Pose(position, rotation_vector)`` or an array
 
 from __future__ import annotations
 
+import csv
+import io
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, cast
+from pathlib import Path
+from typing import Any, BinaryIO, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.spatial.transform import Rotation
 
 from . import _core
 from .catenary import as_float_array, report_failures
 from .errors import STATUS_OK, InvalidInputError, check_threads
+from .files import path_argument, write_whole
 from .pose import Pose
 from .robot import Robot
 
@@ -30,6 +36,7 @@ __all__ = [
     "PoseErrorResult",
     "StaticsBatch",
     "StaticsResult",
+    "TrajectoryResult",
     "check_statics",
     "core_robot",
     "forward_statics",
@@ -41,6 +48,7 @@ __all__ = [
     "pose_error",
     "poses_array",
     "stiffness_matrix",
+    "trajectory",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -243,7 +251,9 @@ class StaticsResult:
     core : cdpr_fast._core.StaticsCore
         The solved state kept on the Rust side (opaque): the stiffness, the mass matrix and the
         dynamic stiffness start from it, so nothing is recomputed or rebuilt from the fields
-        above (which are copies of it).
+        above (which are copies of it). A result read from a file (:meth:`load_file`) has a
+        :class:`cdpr_fast.datasets.DetachedCore` instead, which refuses every use with an
+        InvalidInputError: solve it again for those (docs/results.md#what-a-loaded-result-can-do).
     """
 
     pose: Pose
@@ -267,6 +277,92 @@ class StaticsResult:
     robot: Robot = field(repr=False, compare=False)
     core: Any = field(repr=False, compare=False)
 
+    def to_xarray(self) -> Any:
+        """The result as an ``xarray.Dataset`` (needs the optional xarray; docs/results.md).
+
+        Returns
+        -------
+        xarray.Dataset
+            One variable per field (``pose``, ``tensions``, ..., ``added_mass``), each with
+            ``units`` and ``long_name``; dimensions ``cable``, ``component`` (``x y z rx ry
+            rz``, ``x y z`` for a point platform) and ``axis``; the robot's TOML text
+            (``robot``) and the package version (``cdpr_fast_version``) as attributes.
+        """
+        from .datasets import statics_result_dataset
+
+        return statics_result_dataset(self)
+
+    def save(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+        """Write :meth:`to_xarray` to a ``.nc``, ``.csv`` or ``.json`` file (docs/results.md).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file; its extension picks the format, its directory must exist.
+        overwrite : bool, optional
+            Replace an existing file (default: refuse it).
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``, written whole or not at all.
+
+        Raises
+        ------
+        InvalidInputError
+            Another extension, a missing directory, an existing file without ``overwrite``,
+            or a failed write (``field`` ``"path"``).
+        """
+        from .datasets import write
+
+        return write(self.to_xarray(), path, overwrite=overwrite)
+
+    @classmethod
+    def from_xarray(cls, dataset: Any) -> StaticsResult:
+        """The result held by a dataset of :meth:`to_xarray` (plain data: no ``core``).
+
+        Parameters
+        ----------
+        dataset : xarray.Dataset
+
+        Returns
+        -------
+        StaticsResult
+            Its ``robot`` rebuilt from the dataset's ``robot`` attribute; its ``core`` a
+            :class:`cdpr_fast.datasets.DetachedCore`, so it cannot be passed to
+            :func:`stiffness_matrix` or the dynamics unless solved again.
+
+        Raises
+        ------
+        InvalidInputError
+            Not the dataset of a StaticsResult (``field`` ``"dataset"``).
+        """
+        from .datasets import statics_result_fields
+
+        return cls(**statics_result_fields(dataset))
+
+    @classmethod
+    def load_file(cls, path: str | os.PathLike[str]) -> StaticsResult:
+        """Read a result written by :meth:`save` (plain data, as :meth:`from_xarray`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            A ``.nc``, ``.csv`` or ``.json`` file.
+
+        Returns
+        -------
+        StaticsResult
+
+        Raises
+        ------
+        InvalidInputError
+            A missing or unreadable file, or not a StaticsResult (``field`` ``"path"``).
+        """
+        from .datasets import read, statics_result_fields
+
+        return cls(**statics_result_fields(read(path), str(os.fspath(path))))
+
 
 @dataclass(frozen=True)
 class StaticsBatch:
@@ -289,6 +385,11 @@ class StaticsBatch:
     messages : list of str
         Per-item error message ("" on success).
     model : str
+    robot : Robot or None
+        The robot solved (its cable names and TOML text go into :meth:`to_xarray`).
+    items : {"pose", "load"}
+        What each item is: a pose (inverse statics) or a load case (forward statics); the
+        name of the batch dimension of :meth:`to_xarray`.
     """
 
     poses: FloatArray
@@ -307,14 +408,105 @@ class StaticsBatch:
     status: NDArray[np.int32]
     messages: list[str]
     model: str
+    robot: Robot | None = field(default=None, repr=False, compare=False)
+    items: Literal["pose", "load"] = "pose"
 
     @property
     def success(self) -> NDArray[np.bool_]:
         """True where the item was solved."""
         return np.asarray(self.status == STATUS_OK)
 
+    def to_xarray(self) -> Any:
+        """The batch as an ``xarray.Dataset`` (needs the optional xarray; docs/results.md).
 
-def _batch(out: dict[str, Any], model: str) -> StaticsBatch:
+        Returns
+        -------
+        xarray.Dataset
+            One variable per field, each with ``units`` and ``long_name``; dimensions
+            :attr:`items` (``pose`` or ``load``), ``cable``, ``component``, ``axis``;
+            ``status`` int32; the robot's TOML text (when known) and the package version as
+            attributes.
+        """
+        from .datasets import statics_batch_dataset
+
+        return statics_batch_dataset(self)
+
+    def save(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+        """Write :meth:`to_xarray` to a ``.nc``, ``.csv`` or ``.json`` file (docs/results.md).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file; its extension picks the format (CSV: one row per item).
+        overwrite : bool, optional
+            Replace an existing file (default: refuse it).
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``, written whole or not at all.
+
+        Raises
+        ------
+        InvalidInputError
+            Another extension, a missing directory, an existing file without ``overwrite``,
+            or a failed write (``field`` ``"path"``).
+        """
+        from .datasets import write
+
+        return write(self.to_xarray(), path, overwrite=overwrite)
+
+    @classmethod
+    def from_xarray(cls, dataset: Any) -> StaticsBatch:
+        """The batch held by a dataset of :meth:`to_xarray`.
+
+        Parameters
+        ----------
+        dataset : xarray.Dataset
+
+        Returns
+        -------
+        StaticsBatch
+            ``status`` and ``nit`` int32; ``robot`` rebuilt from the ``robot`` attribute.
+
+        Raises
+        ------
+        InvalidInputError
+            Not the dataset of a StaticsBatch (``field`` ``"dataset"``).
+        """
+        from .datasets import statics_batch_fields
+
+        return cls(**statics_batch_fields(dataset))
+
+    @classmethod
+    def load_file(cls, path: str | os.PathLike[str]) -> StaticsBatch:
+        """Read a batch written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            A ``.nc``, ``.csv`` or ``.json`` file.
+
+        Returns
+        -------
+        StaticsBatch
+
+        Raises
+        ------
+        InvalidInputError
+            A missing or unreadable file, or not a StaticsBatch (``field`` ``"path"``).
+        """
+        from .datasets import read, statics_batch_fields
+
+        return cls(**statics_batch_fields(read(path), str(os.fspath(path))))
+
+
+def _batch(
+    out: dict[str, Any],
+    model: str,
+    robot: Robot | None = None,
+    items: Literal["pose", "load"] = "pose",
+) -> StaticsBatch:
     return StaticsBatch(
         poses=out["pose"],
         tensions=out["tensions"],
@@ -332,6 +524,8 @@ def _batch(out: dict[str, Any], model: str) -> StaticsBatch:
         status=out["status"],
         messages=list(out["messages"]),
         model=model,
+        robot=robot,
+        items=items,
     )
 
 
@@ -468,7 +662,7 @@ def inverse_statics_batch(
     out = _core.inverse_statics(
         core, p, w, am, model=model, parallel=parallel, threads=check_threads(threads)
     )
-    b = _batch(out, model)
+    b = _batch(out, model, robot)
     report_failures(b.status, "inverse_statics_batch")
     return b
 
@@ -621,7 +815,7 @@ def _forward_batch(
         parallel=parallel,
         threads=check_threads(threads),
     )
-    return _batch(out, model)
+    return _batch(out, model, robot, "load")
 
 
 def stiffness_matrix(
@@ -697,6 +891,8 @@ class PoseErrorResult:
         The lengths held (from the commanded model at the reference load).
     status : numpy.ndarray of int, shape (n,)
     model, commanded : str
+    robot : Robot or None
+        The robot (its cable names and TOML text go into :meth:`to_xarray`).
     """
 
     loads: list[Any]
@@ -710,11 +906,96 @@ class PoseErrorResult:
     status: NDArray[np.int32]
     model: str
     commanded: str
+    robot: Robot | None = field(default=None, repr=False, compare=False)
 
     @property
     def success(self) -> NDArray[np.bool_]:
         """True where the forward problem was solved."""
         return np.asarray(self.status == STATUS_OK)
+
+    def to_xarray(self) -> Any:
+        """The result as an ``xarray.Dataset`` (needs the optional xarray; docs/results.md).
+
+        Returns
+        -------
+        xarray.Dataset
+            One variable per field (``loads`` as ``load_kind``, ``added_mass`` and
+            ``wrench``), each with ``units`` and ``long_name``; dimensions ``load``, ``cable``,
+            ``component``, ``axis``; no ``rotation_error`` for a point platform; ``status``
+            int32; the robot's TOML text (when known) and the package version as attributes.
+        """
+        from .datasets import pose_error_dataset
+
+        return pose_error_dataset(self)
+
+    def save(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+        """Write :meth:`to_xarray` to a ``.nc``, ``.csv`` or ``.json`` file (docs/results.md).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file; its extension picks the format (CSV: one row per load case).
+        overwrite : bool, optional
+            Replace an existing file (default: refuse it).
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``, written whole or not at all.
+
+        Raises
+        ------
+        InvalidInputError
+            Another extension, a missing directory, an existing file without ``overwrite``,
+            or a failed write (``field`` ``"path"``).
+        """
+        from .datasets import write
+
+        return write(self.to_xarray(), path, overwrite=overwrite)
+
+    @classmethod
+    def from_xarray(cls, dataset: Any) -> PoseErrorResult:
+        """The result held by a dataset of :meth:`to_xarray`.
+
+        Parameters
+        ----------
+        dataset : xarray.Dataset
+
+        Returns
+        -------
+        PoseErrorResult
+            ``loads`` rebuilt as floats (added masses) and wrench arrays; ``status`` int32.
+
+        Raises
+        ------
+        InvalidInputError
+            Not the dataset of a PoseErrorResult (``field`` ``"dataset"``).
+        """
+        from .datasets import pose_error_fields
+
+        return cls(**pose_error_fields(dataset))
+
+    @classmethod
+    def load_file(cls, path: str | os.PathLike[str]) -> PoseErrorResult:
+        """Read a result written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            A ``.nc``, ``.csv`` or ``.json`` file.
+
+        Returns
+        -------
+        PoseErrorResult
+
+        Raises
+        ------
+        InvalidInputError
+            A missing or unreadable file, or not a PoseErrorResult (``field`` ``"path"``).
+        """
+        from .datasets import pose_error_fields, read
+
+        return cls(**pose_error_fields(read(path), str(os.fspath(path))))
 
 
 def _parse_loads(robot: Robot, loads: Sequence[float | ArrayLike]) -> tuple[FloatArray, FloatArray]:
@@ -797,4 +1078,217 @@ def pose_error(
         status=b.status,
         model=model,
         commanded=commanded,
+        robot=robot,
     )
+
+
+@dataclass(frozen=True)
+class TrajectoryResult:
+    """Inverse statics along a path: the lengths a controller commands, pose by pose.
+
+    Attributes
+    ----------
+    poses : numpy.ndarray, shape (n, 6)
+        The path ``[x, y, z, rx, ry, rz]`` [m, rad].
+    times : numpy.ndarray, shape (n,) or None
+        Times of the poses [s], when given.
+    unstrained_lengths : numpy.ndarray, shape (n, m)
+        Sag-compensated unstrained lengths of the cables [m] (the model's inverse statics).
+    unstrained_lengths_spring : numpy.ndarray, shape (n, m)
+        The straight-spring model's unstrained lengths [m].
+    length_difference : numpy.ndarray, shape (n, m)
+        ``unstrained_lengths − unstrained_lengths_spring`` [m]: what the sag compensation adds.
+    tensions, tensions_exit : numpy.ndarray, shape (n, m)
+        Tensions at the platform attachments and at the exit points [N].
+    status : numpy.ndarray of int32, shape (n,)
+        0 where the pose was solved (and, when asked, its pose error too).
+    messages : list of str
+        What failed at each pose ("" when nothing did).
+    position_error, rotation_error : numpy.ndarray, shape (n, 3), or None
+        With ``load``: the pose error under the load change, lengths held [m, rad].
+    pose_error_status : numpy.ndarray of int32, shape (n,), or None
+    model : str
+    cable_names : tuple of str
+    """
+
+    poses: FloatArray
+    times: FloatArray | None
+    unstrained_lengths: FloatArray
+    unstrained_lengths_spring: FloatArray
+    length_difference: FloatArray
+    tensions: FloatArray
+    tensions_exit: FloatArray
+    status: NDArray[np.int32]
+    messages: list[str]
+    position_error: FloatArray | None
+    rotation_error: FloatArray | None
+    pose_error_status: NDArray[np.int32] | None
+    model: str
+    cable_names: tuple[str, ...]
+
+    @property
+    def success(self) -> NDArray[np.bool_]:
+        """True where the pose (and its pose error, when asked) was solved."""
+        return np.asarray(self.status == STATUS_OK)
+
+    def table(self) -> tuple[list[str], FloatArray]:
+        """The result as a table: header (with units) and rows, one per pose.
+
+        Columns: ``t [s]`` (when times were given), the pose, then per cable its unstrained
+        length, its difference to the spring model and its tensions at both ends, the pose
+        error when computed, and ``status``.
+        """
+        cols: list[tuple[str, FloatArray]] = []
+        if self.times is not None:
+            cols.append(("t [s]", self.times))
+        for j, c in enumerate(("x", "y", "z", "rx", "ry", "rz")):
+            cols.append((f"{c} [{'m' if j < 3 else 'rad'}]", self.poses[:, j]))
+        for i, name in enumerate(self.cable_names):
+            cols.append((f"L0_{name} [m]", self.unstrained_lengths[:, i]))
+        for i, name in enumerate(self.cable_names):
+            cols.append((f"dL0_spring_{name} [m]", self.length_difference[:, i]))
+        for i, name in enumerate(self.cable_names):
+            cols.append((f"tension_{name} [N]", self.tensions[:, i]))
+        for i, name in enumerate(self.cable_names):
+            cols.append((f"tension_exit_{name} [N]", self.tensions_exit[:, i]))
+        if self.position_error is not None and self.rotation_error is not None:
+            for j, c in enumerate(("x", "y", "z")):
+                cols.append((f"position_error_{c} [m]", self.position_error[:, j]))
+            for j, c in enumerate(("x", "y", "z")):
+                cols.append((f"rotation_error_{c} [rad]", self.rotation_error[:, j]))
+        cols.append(("status", self.status.astype(np.float64)))
+        return [h for h, _ in cols], np.column_stack([v for _, v in cols])
+
+    def save(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+        """Write the table as CSV (``.csv``): one row per pose, units in the header.
+
+        Files are written whole or not at all; an existing file is refused unless
+        ``overwrite``.
+        """
+        target = Path(path_argument("path", path))
+        if target.suffix.lower() != ".csv":
+            raise _invalid("path", f"{target}: expected a .csv file")
+        header, rows = self.table()
+
+        def write(f: BinaryIO) -> None:
+            text = io.StringIO()
+            w = csv.writer(text, lineterminator="\n")
+            w.writerow(header)
+            for k, row in enumerate(rows):
+                cells = [repr(float(v)) for v in row[:-1]] + [str(int(self.status[k]))]
+                w.writerow(cells)
+            f.write(text.getvalue().encode("utf-8"))
+
+        write_whole(target, write, overwrite=overwrite)
+        return target
+
+
+def trajectory(
+    robot: Robot,
+    poses: ArrayLike,
+    *,
+    times: ArrayLike | None = None,
+    model: StaticsModel = "catenary",
+    wrench: ArrayLike | None = None,
+    added_mass: float = 0.0,
+    load: float | ArrayLike | None = None,
+    parallel: bool = True,
+    threads: int | None = None,
+) -> TrajectoryResult:
+    """Inverse statics along an ordered path of poses: the lengths a controller commands.
+
+    Every pose is solved as by :func:`inverse_statics_batch` (rayon-parallel, independent of
+    the thread count); a pose that cannot be solved (outside the workspace) gets a status and
+    NaN and the rest of the path is kept. The result adds the straight-spring lengths and
+    their difference, the tensions at both ends and, with ``load``, the pose error under a
+    load change at every pose (one batched forward solve per pose, lengths held).
+
+    Parameters
+    ----------
+    robot : Robot
+    poses : array_like, shape (n, 6) or (n, 3)
+        The path, e.g. from :mod:`cdpr_fast.path` (``line``, ``waypoints``, ``read_csv``).
+    times : array_like, shape (n,), optional
+        Times of the poses [s], carried into the result.
+    model : {"catenary", "spring"}, optional
+        The model whose unstrained lengths are commanded.
+    wrench, added_mass
+        The load the platform carries along the path (as in :func:`inverse_statics`).
+    load : float or array_like, optional
+        A load change (added mass [kg] or wrench) under which the pose error is computed at
+        every pose with the commanded lengths held (forward statics from the pose).
+    parallel, threads
+        As in :func:`inverse_statics_batch`.
+
+    Returns
+    -------
+    TrajectoryResult
+        One warning summarises the failed poses.
+    """
+    from .path import as_path
+
+    _check_model("model", model, ("catenary", "spring"))
+    core = core_robot(robot)
+    p = as_path(poses)
+    if robot.platform.kind == "point" and np.any(p[:, 3:] != 0):
+        raise _invalid("poses", "a point platform has no orientation; rotation must be zero")
+    n = p.shape[0]
+    t = None
+    if times is not None:
+        t = as_float_array("times", times).reshape(-1)
+        if t.shape != (n,) or not np.isfinite(t).all() or np.any(np.diff(t) <= 0):
+            raise _invalid("times", f"expected {n} finite, increasing times [s]")
+    w = np.ascontiguousarray(np.broadcast_to(_wrench_array(robot, wrench), (n, 6)))
+    am = np.full(n, _mass(added_mass))
+    th = check_threads(threads)
+    cols = _core.inverse_statics(core, p, w, am, model=model, parallel=parallel, threads=th)
+    spring = _core.inverse_statics(core, p, w, am, model="spring", parallel=parallel, threads=th)
+    status = np.array(cols["status"], dtype=np.int32)
+    messages = list(cols["messages"])
+    pos_err = rot_err = pe_status = None
+    if load is not None:
+        extra_mass, extra_wrench = load_of(robot, load, "load")
+        ok = np.flatnonzero(status == STATUS_OK)
+        fwd = _core.forward_statics_each(
+            core,
+            np.ascontiguousarray(cols["unstrained_lengths"][ok]),
+            np.ascontiguousarray(p[ok]),
+            np.ascontiguousarray(w[0] + extra_wrench),
+            float(am[0] + extra_mass),
+            model=model,
+            parallel=parallel,
+            threads=th,
+        )
+        pos_err, rot_err = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
+        pe_status = np.zeros(n, np.int32)
+        pe_status[ok] = fwd["status"]
+        got = fwd["status"] == STATUS_OK
+        reached = fwd["pose"][got]
+        nominal = p[ok][got]
+        pos_err[ok[got]] = reached[:, :3] - nominal[:, :3]
+        r_err = Rotation.from_rotvec(reached[:, 3:]) * Rotation.from_rotvec(nominal[:, 3:]).inv()
+        rot_err[ok[got]] = r_err.as_rotvec()
+        for j, k in enumerate(ok):
+            if not got[j]:
+                status[k] = fwd["status"][j]
+                messages[k] = "pose error under the load: " + fwd["messages"][j]
+    l0 = cols["unstrained_lengths"]
+    l0s = spring["unstrained_lengths"]
+    result = TrajectoryResult(
+        poses=p,
+        times=t,
+        unstrained_lengths=l0,
+        unstrained_lengths_spring=l0s,
+        length_difference=l0 - l0s,
+        tensions=cols["tensions"],
+        tensions_exit=cols["tensions_exit"],
+        status=status,
+        messages=messages,
+        position_error=pos_err,
+        rotation_error=rot_err,
+        pose_error_status=pe_status,
+        model=model,
+        cable_names=robot.cable_names,
+    )
+    report_failures(status, "trajectory")
+    return result

@@ -209,3 +209,29 @@ pub fn forward_batch(
         Ok((st, stable))
     })
 }
+
+/// Forward statics of `n` items, item k with its own unstrained lengths `l0[k]` (`(n, m)`)
+/// from its own initial pose (`initials` `(n, 6)`), all under one `load`: the pose error
+/// along a trajectory whose lengths are held.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] for inconsistent array lengths; per-item failures are items.
+pub fn forward_each(
+    robot: &Robot,
+    l0: &[f64],
+    initials: &[f64],
+    load: &Load,
+    model: Model,
+    opts: &StaticsOptions,
+    parallel: bool,
+) -> Result<Vec<StaticsItem>, CdprError> {
+    let m = robot.m();
+    let n = rows("initial_poses", initials, 6)?;
+    check_len("unstrained_lengths", rows("unstrained_lengths", l0, m)?, n)?;
+    map_indexed(n, parallel, |k| {
+        let init = Pose::from_slice("initial_pose", &initials[6 * k..6 * k + 6])?;
+        let st = forward(robot, &l0[m * k..m * (k + 1)], model, load, &init, opts)?;
+        let stable = is_stable(robot, &st)?;
+        Ok((st, stable))
+    })
+}

@@ -95,6 +95,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(statics::inverse_statics_one, m)?)?;
     m.add_function(wrap_pyfunction!(statics::forward_statics, m)?)?;
     m.add_function(wrap_pyfunction!(statics::forward_statics_one, m)?)?;
+    m.add_function(wrap_pyfunction!(statics::forward_statics_each, m)?)?;
     m.add_function(wrap_pyfunction!(workspace::workspace_sweep, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -3,7 +3,7 @@
 use crate::arrays::{output, Input};
 use crate::error::CoreError;
 use crate::{run, LONG_STATICS};
-use cdpr_core::batch::{forward_batch, inverse_batch, StaticsColumns};
+use cdpr_core::batch::{forward_batch, forward_each, inverse_batch, StaticsColumns};
 use cdpr_core::robot::{Platform, Pose, Robot};
 use cdpr_core::state::{Load, Model, Statics};
 use cdpr_core::statics::{forward, inverse, is_stable, StaticsOptions};
@@ -323,4 +323,41 @@ pub fn forward_statics_one(
         statics,
         stable,
     })
+}
+
+/// Forward statics of `n` items, each with its own unstrained lengths (`(n, m)`) from its own
+/// initial pose (`(n, 6)`), under one load (wrench `(6,)`, added mass): statics columns.
+#[pyfunction]
+#[pyo3(signature = (robot, unstrained_lengths, initial_poses, wrench, added_mass, *, model,
+                    parallel=true, threads=None, max_iter=100, rtol=1e-12))]
+#[allow(clippy::too_many_arguments)]
+pub fn forward_statics_each<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    unstrained_lengths: PyReadonlyArray2<'py, f64>,
+    initial_poses: PyReadonlyArray2<'py, f64>,
+    wrench: PyReadonlyArray1<'py, f64>,
+    added_mass: f64,
+    model: &str,
+    parallel: bool,
+    threads: Option<usize>,
+    max_iter: u32,
+    rtol: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mdl: Model = parse(model)?;
+    let r = &robot.inner;
+    let init = Input::new("initial_poses", &initial_poses, &[None, Some(6)])?;
+    let l0 = Input::new(
+        "unstrained_lengths",
+        &unstrained_lengths,
+        &[Some(init.len()), Some(r.m())],
+    )?;
+    let load = one_load(&wrench, added_mass)?;
+    let (l0, init) = (l0.slice()?, init.slice()?);
+    let opts = options(max_iter, rtol);
+    let items = run(py, threads, init.len() / 6 >= LONG_STATICS, || {
+        forward_each(r, l0, init, &load, mdl, &opts, parallel)
+    })?
+    .map_err(CoreError)?;
+    columns_dict(py, StaticsColumns::pack(r.m(), &items))
 }
