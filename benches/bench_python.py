@@ -21,6 +21,13 @@ catenary
     (``tests.oracles.catenary_scipy.solve_root``).
 catenary_big
     ``--big`` (default 1e6) inverse solves through one batch call.
+catenary_scalar
+    The Python cost of one scalar call of ``cat.solve``, ``state``, ``endpoint``,
+    ``flexibility`` and ``stiffness`` (lists and arrays as points): the scalar call in a Python
+    loop minus the core's own time per item (the same cables in one batch on one thread), and
+    its ratio to the 2 µs target; the bare binding calls ``_core.catenary_solve`` and
+    ``_core.catenary_check_state`` in the same loop for the floor of a scalar call. The scalar
+    results are checked against the batch's.
 inverse_statics
     Sag-aware inverse statics of R8 and CoGiRo (docs/statics.md#tension-distribution) over
     ``--n-poses`` random poses: ``cdpr_fast.statics.inverse_statics_batch`` (all poses, statuses
@@ -514,6 +521,160 @@ def bench_catenary_big(cfg: Config) -> SectionResult:
     return SectionResult(
         title="Inverse catenary, big batch", rows=[row], baseline=name, notes=notes
     )
+
+
+SCALAR_TARGET_US = 2.0
+"""Target of the scalar catenary calls: at most this much Python time over the core's [µs]."""
+
+
+def _rel_diff(got: FloatArray, ref: FloatArray) -> float:
+    """Largest ``|got - ref| / max(|ref|, tiny)`` (0 when the two are bit for bit equal)."""
+    scale = np.maximum(np.abs(ref), np.finfo(float).tiny)
+    return float(np.max(np.abs(got - ref) / scale))
+
+
+@section("catenary_scalar")
+def bench_catenary_scalar(cfg: Config) -> SectionResult:
+    """Python overhead of one scalar call of each catenary function over the core's own time."""
+    title = "Scalar catenary calls: Python overhead over the core"
+    cat, why = _import_cdpr_catenary()
+    if cat is None:
+        rows = [Row(method="cdpr_fast catenary, scalar calls", solves=0, seconds=None, note=why)]
+        return SectionResult(title=title, rows=rows, baseline="")
+    from cdpr_fast import _core
+
+    repeats = max(cfg.repeats, 15)
+    cases = catenary_scipy.random_cases(cfg.n, cfg.seed + 2, cfg.ea_over_wl_max)
+    x, z, l0, w, ea = (np.ascontiguousarray(cases[k]) for k in ("x", "z", "l0", "weight", "ea"))
+    sol = _core.catenary_solve_batch(x, z, l0, w, ea, parallel=False)
+    ok = sol["status"] == 0  # every later call runs on cables that solve
+    x, z, l0, w, ea = (np.ascontiguousarray(v[ok]) for v in (x, z, l0, w, ea))
+    fx, fz = np.ascontiguousarray(sol["fx"][ok]), np.ascontiguousarray(sol["fz"][ok])
+    n = len(x)
+    rng = np.random.default_rng(cfg.seed + 3)
+    heading = rng.uniform(0.0, 2.0 * np.pi, n)
+    exit_points = rng.uniform(-5.0, 5.0, (n, 3))
+    attachments = exit_points + np.column_stack([x * np.cos(heading), x * np.sin(heading), z])
+    a_flat, b_flat = exit_points.reshape(-1), attachments.reshape(-1)
+    n_loop = min(cfg.n_loop, n)
+
+    def as_floats(*cols: FloatArray) -> list[tuple[float, ...]]:
+        return [tuple(float(c[i]) for c in cols) for i in range(n_loop)]
+
+    solve_cases = as_floats(x, z, l0, w, ea)
+    state_cases = as_floats(fx, fz, l0, w, ea)
+    spatial_lists = [
+        (exit_points[i].tolist(), attachments[i].tolist(), *case[2:])
+        for i, case in enumerate(solve_cases)
+    ]
+    spatial_arrays = [
+        (exit_points[i].copy(), attachments[i].copy(), *case[2:])
+        for i, case in enumerate(solve_cases)
+    ]
+
+    def per_item(func: Callable[[], Any]) -> float:
+        """Median time per item of a one-thread core batch over the ``n`` cables [s]."""
+        seconds, _ = median_time(func, repeats)
+        return seconds / n
+
+    core = {
+        "solve": per_item(lambda: _core.catenary_solve_batch(x, z, l0, w, ea, parallel=False)),
+        "state": per_item(lambda: _core.catenary_state_batch(fx, fz, l0, w, ea, parallel=False)),
+        "spatial": per_item(
+            lambda: _core.catenary_spatial_batch(a_flat, b_flat, l0, w, ea, parallel=False)
+        ),
+    }
+    # What the batch computed, to check that each scalar call returns the same numbers.
+    state_ref = _core.catenary_state_batch(fx, fz, l0, w, ea, parallel=False)
+    spatial_ref = _core.catenary_spatial_batch(a_flat, b_flat, l0, w, ea, parallel=False)
+    reference: dict[str, FloatArray] = {
+        "solve": np.column_stack([fx, fz])[:n_loop],
+        "state": state_ref["flexibility"].reshape(-1, 4)[:n_loop],
+        "endpoint": state_ref["endpoint"].reshape(-1, 2)[:n_loop],
+        "flexibility": state_ref["flexibility"].reshape(-1, 4)[:n_loop],
+        "stiffness": spatial_ref["stiffness"].reshape(-1, 9)[:n_loop],
+    }
+    calls: list[tuple[str, str, Callable[..., Any], list[Any], Callable[[Any], list[float]]]] = [
+        ("solve", "solve", cat.solve, solve_cases, lambda r: [float(r.fx), float(r.fz)]),
+        ("state", "state", cat.state, state_cases, lambda r: r.flexibility.ravel().tolist()),
+        ("endpoint", "state", cat.endpoint, state_cases, lambda r: [float(r[0]), float(r[1])]),
+        (
+            "flexibility",
+            "state",
+            cat.flexibility,
+            state_cases,
+            lambda r: r[0].ravel().tolist(),
+        ),
+        (
+            "stiffness",
+            "spatial",
+            cat.stiffness,
+            spatial_lists,
+            lambda r: r.stiffness.ravel().tolist(),
+        ),
+        (
+            "stiffness",
+            "spatial",
+            cat.stiffness,
+            spatial_arrays,
+            lambda r: r.stiffness.ravel().tolist(),
+        ),
+    ]
+    rows: list[Row] = []
+    notes = [
+        f"{n} cables (random_cases, seed {cfg.seed + 2}, the ones that solve); scalar calls on "
+        f"the first {n_loop}, one Python loop; core = the same cables in one batch on one thread "
+        f"(parallel=False), per item; median of {repeats} timed runs",
+        f"overhead = scalar call - core per item; target <= {SCALAR_TARGET_US:g} µs "
+        "(ratio > 1: over the target)",
+    ]
+    for kind, label in (("solve", "catenary_solve_batch"), ("state", "catenary_state_batch")):
+        rows.append(Row(method=f"core {label}, per item", solves=n, seconds=core[kind] * n))
+    rows.append(
+        Row(method="core catenary_spatial_batch, per item", solves=n, seconds=core["spatial"] * n)
+    )
+    floors = (
+        ("_core.catenary_solve (binding, loop)", _core.catenary_solve, solve_cases),
+        ("_core.catenary_check_state (binding, loop)", _core.catenary_check_state, state_cases),
+    )
+    for method, func, loop in floors:
+
+        def bare_loop(func: Callable[..., Any] = func, loop: list[Any] = loop) -> None:
+            for case in loop:
+                func(*case)
+
+        seconds, _ = median_time(bare_loop, repeats)
+        rows.append(Row(method=method, solves=n_loop, seconds=seconds))
+    for name, kind, func, loop, values in calls:
+        args_kind = "lists" if loop is spatial_lists else "arrays" if loop is spatial_arrays else ""
+        method = f"cat.{name}, scalar calls" + (f" ({args_kind})" if args_kind else "")
+
+        def scalar_loop(func: Callable[..., Any] = func, loop: list[Any] = loop) -> None:
+            for case in loop:
+                func(*case)
+
+        times: list[float] = []
+        seconds, _ = median_time(scalar_loop, repeats, times=times)
+        got = np.array([values(func(*case)) for case in loop])
+        diff = _rel_diff(got, reference[name])
+        us_call = 1e6 * seconds / n_loop
+        overhead = us_call - 1e6 * core[kind]
+        rows.append(
+            Row(
+                method=method,
+                solves=n_loop,
+                seconds=seconds,
+                max_rel_diff=diff,
+                note=f"overhead {overhead:.2f} µs = {overhead / SCALAR_TARGET_US:.2f}x target "
+                f"(best run {1e6 * min(times) / n_loop - 1e6 * core[kind]:.2f} µs)",
+            )
+        )
+    notes.append(
+        "max rel diff: scalar results against the batch's (solve: fx, fz; state, flexibility: C; "
+        "endpoint: x, z; stiffness: K); 0 = bit for bit"
+    )
+    notes.append(f"{os.cpu_count()} logical CPUs; load average {_load_average()}")
+    return SectionResult(title=title, rows=rows, baseline="", notes=notes)
 
 
 def _timed_batch(

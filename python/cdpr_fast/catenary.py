@@ -13,6 +13,11 @@ All functions broadcast their array arguments like numpy ufuncs and run in the R
 bad input or failure; a call with arrays returns NaN and a non-zero ``status`` for the failed
 items and emits one warning (:class:`~cdpr_fast.errors.InvalidInputWarning` or
 :class:`~cdpr_fast.errors.ConvergenceWarning`) for the whole call.
+
+A scalar call whose arguments are plain numbers (``float``, ``int``, ``numpy.float64``; points as
+lists, tuples or float64 arrays of three of them) takes a fast path: no array conversion, one
+call of the core, the result built directly. It gives the same numbers, bit for bit, and the same
+errors as the general path, which takes every other argument (``tests/test_catenary_scalar.py``).
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -60,6 +65,19 @@ MAX_BATCH_ITEMS = 100_000_000
 MAX_PROFILE_POINTS = 10_000_000
 """Default limit of :func:`profile` on the points of one call (160 MB of coordinates)."""
 
+_F64 = np.dtype(np.float64)
+_INT64_MIN, _INT64_END = -(2**63), 2**63
+"""The Python ints numpy converts to int64 (and so to float64 exactly as ``float`` does)."""
+
+# Scalar entry points of the binding the fast paths use when it has them (the same numbers as
+# one item of the batch functions, raising the error the ``catenary_check_*`` functions raise):
+# ``catenary_state(fx, fz, l0, weight, ea)`` -> the 11 floats endpoint (2), flexibility (4, row
+# major), dendpoint_dl0 (2), tension_platform, tension_exit, strained_length;
+# ``catenary_spatial(exit_point, attachment, l0, weight, ea)`` -> the 12 floats stiffness (9, row
+# major) and force (3). Without them the fast paths call the batch functions on one item.
+_core_state: Any = getattr(_core, "catenary_state", None)
+_core_spatial: Any = getattr(_core, "catenary_spatial", None)
+
 
 def as_float_array(name: str, value: ArrayLike) -> FloatArray:
     """Convert ``value`` to a float64 array, naming ``name`` if that is impossible.
@@ -81,6 +99,8 @@ def as_float_array(name: str, value: ArrayLike) -> FloatArray:
     InvalidInputError
         If ``value`` is not numeric (strings, objects, complex numbers, booleans).
     """
+    if type(value) is float:
+        return np.array(value)
     try:
         arr = np.asarray(value)
         if arr.dtype.kind not in "iuf":
@@ -129,8 +149,66 @@ def _broadcast(
     return shape, out
 
 
+def _plain_float(value: Any) -> float | None:
+    """``value`` as a float if it is a plain number the general path converts alike, else None.
+
+    ``float`` and ``numpy.float64`` as they are, ``int`` within int64 (numpy's conversion, like
+    ``float``, rounds to nearest); anything else (booleans, numpy ints, 0-d arrays, strings, ...)
+    is left to :func:`as_float_array` and its errors.
+    """
+    t = type(value)
+    if t is float or t is np.float64 or (t is int and _INT64_MIN <= value < _INT64_END):
+        return float(value)
+    return None
+
+
+def _plain_floats(*values: Any) -> list[float] | None:
+    """All ``values`` as floats if each is a plain number (see :func:`_plain_float`), else None."""
+    out = []
+    for v in values:
+        f = _plain_float(v)
+        if f is None:
+            return None
+        out.append(f)
+    return out
+
+
+def _plain5(a: Any, b: Any, c: Any, d: Any, e: Any) -> list[float] | None:
+    """The five numbers of a scalar cable call as floats if all are plain, else None."""
+    if type(a) is float and type(b) is float and type(c) is float and type(d) is float:
+        if type(e) is float:
+            return [a, b, c, d, e]
+    return _plain_floats(a, b, c, d, e)
+
+
+def _plain_point(value: Any) -> list[float] | None:
+    """A point of three plain numbers (list, tuple or float64 array of shape (3,)), or None."""
+    t = type(value)
+    if t is list or t is tuple:
+        if len(value) != 3:
+            return None
+        x, y, z = value
+        if type(x) is float and type(y) is float and type(z) is float:
+            return value if t is list else [x, y, z]  # read, never kept or changed
+        return _plain_floats(x, y, z)
+    if t is np.ndarray and value.dtype is _F64 and value.shape == (3,):
+        point: list[float] = value.tolist()
+        return point
+    return None
+
+
+_new = object.__new__
+"""How the scalar fast paths create their frozen result dataclasses, then setting the fields in
+the instance's ``__dict__``: the generated ``__init__`` sets each through ``object.__setattr__``,
+half a microsecond for seven (the classes have no ``__post_init__`` and no defaults)."""
+_array = np.array
+_INT32 = np.dtype(np.int32)
+
+
 def check_tolerance(name: str, value: float) -> float:
     """A relative tolerance: a real number in ``[1e-16, 0.1]``, or an error naming ``name``."""
+    if type(value) is float and 1e-16 <= value <= 0.1:
+        return value
     v = as_float_array(name, value)
     if v.ndim != 0 or not (1e-16 <= float(v) <= 0.1):
         raise InvalidInputError.of(name, f"expected a number in [1e-16, 0.1], got {value!r}")
@@ -201,6 +279,22 @@ class SolveResult:
         return np.asarray(self.status == STATUS_OK)
 
 
+def _solve_result(
+    fx: float, fz: float, tb: float, ta: float, iterations: int, residual: float
+) -> SolveResult:
+    """The :class:`SolveResult` of a scalar solve (0-d arrays) from the core's numbers."""
+    r = _new(SolveResult)
+    d = r.__dict__
+    d["fx"] = _array(fx)
+    d["fz"] = _array(fz)
+    d["tension_platform"] = _array(tb)
+    d["tension_exit"] = _array(ta)
+    d["residual"] = _array(residual)
+    d["iterations"] = _array(iterations, _INT32)
+    d["status"] = _array(STATUS_OK, _INT32)
+    return r
+
+
 def _is_scalar(*values: ArrayLike) -> bool:
     return all(np.ndim(v) == 0 for v in values)
 
@@ -258,35 +352,35 @@ def solve(
     ConvergenceError, SlackCableError, DegenerateConfigurationError
         Scalar call that cannot be solved. Batch calls report these per item in ``status``.
     """
-    max_iter = check_int("max_iter", max_iter, maximum=MAX_ITERATIONS)
-    threads = check_threads(threads)
-    rtol_position = check_tolerance("rtol_position", rtol_position)
-    rtol_force = check_tolerance("rtol_force", rtol_force)
-    if _is_scalar(x, z, l0, weight, ea) and threads is None:
-        names = ("x", "z", "l0", "weight", "ea")
-        args = [
-            float(as_float_array(k, v)) for k, v in zip(names, (x, z, l0, weight, ea), strict=True)
-        ]
-        fx, fz, tb, ta, it, res = _core.catenary_solve(
-            args[0],
-            args[1],
-            args[2],
-            args[3],
-            args[4],
-            max_iter=max_iter,
-            rtol_position=rtol_position,
-            rtol_force=rtol_force,
-        )
-        f = np.float64
-        return SolveResult(
-            fx=np.asarray(f(fx)),
-            fz=np.asarray(f(fz)),
-            tension_platform=np.asarray(f(tb)),
-            tension_exit=np.asarray(f(ta)),
-            residual=np.asarray(f(res)),
-            iterations=np.asarray(it, dtype=np.int32),
-            status=np.asarray(STATUS_OK, dtype=np.int32),
-        )
+    # The checks in the order of the general path, which plain valid values skip.
+    if type(max_iter) is not int or not 1 <= max_iter <= MAX_ITERATIONS:
+        max_iter = check_int("max_iter", max_iter, maximum=MAX_ITERATIONS)
+    if threads is not None:
+        threads = check_threads(threads)
+    if type(rtol_position) is not float or not 1e-16 <= rtol_position <= 0.1:
+        rtol_position = check_tolerance("rtol_position", rtol_position)
+    if type(rtol_force) is not float or not 1e-16 <= rtol_force <= 0.1:
+        rtol_force = check_tolerance("rtol_force", rtol_force)
+    if threads is None:
+        if (
+            type(x) is float
+            and type(z) is float
+            and type(l0) is float
+            and type(weight) is float
+            and type(ea) is float
+        ):
+            one = _core.catenary_solve(x, z, l0, weight, ea, max_iter, rtol_position, rtol_force)
+            return _solve_result(*one)
+        args = _plain_floats(x, z, l0, weight, ea)
+        if args is None and _is_scalar(x, z, l0, weight, ea):
+            names = ("x", "z", "l0", "weight", "ea")
+            values = (x, z, l0, weight, ea)
+            args = [float(as_float_array(k, v)) for k, v in zip(names, values, strict=True)]
+        if args is not None:
+            one = _core.catenary_solve(
+                args[0], args[1], args[2], args[3], args[4], max_iter, rtol_position, rtol_force
+            )
+            return _solve_result(*one)
     shape, a = _broadcast({"x": x, "z": z, "l0": l0, "weight": weight, "ea": ea})
     out = _core.catenary_solve_batch(
         a["x"],
@@ -366,6 +460,16 @@ def state(
     InvalidInputError
         Scalar call with a bad argument.
     """
+    args = _plain5(fx, fz, l0, weight, ea)
+    if args is not None:
+        if _core_state is not None:
+            v = _array(_core_state(*args))
+            return _cable_state(
+                v[0:2], v[2:6].reshape(2, 2), v[6:8], v[8, ...], v[9, ...], v[10, ...]
+            )
+        one = _state_batch_one(args)
+        if one is not None:
+            return _cable_state(*one)
     shape, a = _broadcast({"fx": fx, "fz": fz, "l0": l0, "weight": weight, "ea": ea})
     out = _core.catenary_state_batch(
         a["fx"], a["fz"], a["l0"], a["weight"], a["ea"], parallel=parallel
@@ -383,6 +487,43 @@ def state(
     )
     report_failures(st.status, "catenary.state")
     return st
+
+
+def _cable_state(
+    e: FloatArray, c: FloatArray, dl0: FloatArray, tb: FloatArray, ta: FloatArray, s: FloatArray
+) -> CableState:
+    """The :class:`CableState` of a scalar :func:`state` from its arrays."""
+    st = _new(CableState)
+    d = st.__dict__
+    d["endpoint"] = e
+    d["flexibility"] = c
+    d["dendpoint_dl0"] = dl0
+    d["tension_platform"] = tb
+    d["tension_exit"] = ta
+    d["strained_length"] = s
+    d["status"] = _array(STATUS_OK, _INT32)
+    return st
+
+
+def _state_batch_one(args: list[float]) -> tuple[FloatArray, ...] | None:
+    """A scalar :func:`state` through the batch function (without ``_core.catenary_state``).
+
+    Its six arrays; raises the scalar call's error on bad values (None if the batch failed
+    where the check did not, for the general path to report).
+    """
+    v = _array(args)  # one array, five columns of one item
+    out = _core.catenary_state_batch(v[0:1], v[1:2], v[2:3], v[3:4], v[4:5], parallel=False)
+    if out["status"][0] != STATUS_OK:
+        _core.catenary_check_state(*args)
+        return None
+    return (
+        out["endpoint"],
+        out["flexibility"].reshape(2, 2),
+        out["dendpoint_dl0"],
+        out["tension_platform"].reshape(()),
+        out["tension_exit"].reshape(()),
+        out["strained_length"].reshape(()),
+    )
 
 
 def endpoint(
@@ -405,6 +546,14 @@ def endpoint(
     InvalidInputError
         Scalar call with a bad argument.
     """
+    args = _plain5(fx, fz, l0, weight, ea)
+    if args is not None:
+        if _core_state is not None:
+            v = _core_state(*args)
+            return _array(v[0]), _array(v[1])
+        one = _state_batch_one(args)
+        if one is not None:
+            return one[0][..., 0], one[0][..., 1]
     e = state(fx, fz, l0, weight, ea).endpoint
     return e[..., 0], e[..., 1]
 
@@ -431,6 +580,14 @@ def flexibility(
     InvalidInputError
         Scalar call with a bad argument.
     """
+    args = _plain5(fx, fz, l0, weight, ea)
+    if args is not None:
+        if _core_state is not None:
+            v = _array(_core_state(*args)[2:8])
+            return v[0:4].reshape(2, 2), v[4:6]
+        one = _state_batch_one(args)
+        if one is not None:
+            return one[1], one[2]
     st = state(fx, fz, l0, weight, ea)
     return st.flexibility, st.dendpoint_dl0
 
@@ -486,6 +643,9 @@ def stiffness(
     InvalidInputError, ConvergenceError, SlackCableError
         Scalar call (one cable) that fails. Batches return NaN for failed items and warn.
     """
+    one = _spatial_one(exit_point, attachment, l0, weight, ea)
+    if one is not None:
+        return CableStiffness(one[0], one[1])
     shape, a = _broadcast(
         {"l0": l0, "weight": weight, "ea": ea},
         {"exit_point": exit_point, "attachment": attachment},
@@ -506,6 +666,35 @@ def stiffness(
     return CableStiffness(
         stiffness=out["stiffness"].reshape(*shape, 3, 3), force=out["force"].reshape(*shape, 3)
     )
+
+
+def _spatial_one(
+    exit_point: ArrayLike, attachment: ArrayLike, l0: ArrayLike, weight: ArrayLike, ea: ArrayLike
+) -> tuple[FloatArray, FloatArray] | None:
+    """The fast path of a scalar :func:`stiffness`: ``(stiffness, force)``, or None.
+
+    None unless the points are three plain numbers each and the cable's are plain; raises the
+    scalar call's error on bad values.
+    """
+    a, b = _plain_point(exit_point), _plain_point(attachment)
+    if a is None or b is None:
+        return None
+    if type(l0) is float and type(weight) is float and type(ea) is float:
+        cable = [l0, weight, ea]
+    else:
+        plain = _plain_floats(l0, weight, ea)
+        if plain is None:
+            return None
+        cable = plain
+    if _core_spatial is not None:
+        v = _array(_core_spatial(a, b, *cable))
+        return v[0:9].reshape(3, 3), v[9:12]
+    v = _array(cable)
+    out = _core.catenary_spatial_batch(_array(a), _array(b), v[0:1], v[1:2], v[2:3], parallel=False)
+    if out["status"][0] != STATUS_OK:
+        _core.catenary_check_spatial(a, b, *cable)
+        return None  # the check found nothing: the general path reports what the batch did
+    return out["stiffness"].reshape(3, 3), out["force"]
 
 
 def profile(
