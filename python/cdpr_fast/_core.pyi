@@ -16,7 +16,9 @@ __all__ = [
     "catenary_profile_batch",
     "catenary_solve",
     "catenary_solve_batch",
+    "catenary_spatial",
     "catenary_spatial_batch",
+    "catenary_state",
     "catenary_state_batch",
     "forward_statics",
     "forward_statics_each",
@@ -54,6 +56,14 @@ def catenary_solve_batch(
     rtol_position: float = 1e-12,
     rtol_force: float = 1e-11,
 ) -> dict[str, Any]: ...
+def catenary_state(fx: float, fz: float, l0: float, weight: float, ea: float) -> tuple[float, ...]: ...
+def catenary_spatial(
+    exit_point: list[float] | tuple[float, float, float],
+    attachment: list[float] | tuple[float, float, float],
+    l0: float,
+    weight: float,
+    ea: float,
+) -> list[float]: ...
 def catenary_check_state(fx: float, fz: float, l0: float, weight: float, ea: float) -> None: ...
 def catenary_check_spatial(
     exit_point: _F | list[float],

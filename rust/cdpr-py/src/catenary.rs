@@ -98,6 +98,56 @@ pub fn catenary_check_spatial(
         .map_err(|e| CoreError(e).into())
 }
 
+/// `(x_B, z_B, c_xx, c_xz, c_zx, c_zz, dx/dl0, dz/dl0, tension_platform, tension_exit,
+/// strained_length)` of one cable state; raises like [`catenary_check_state`].
+type StateTuple = (f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64);
+
+/// One cable state (the outputs of one item of `catenary_state_batch`); raises on failure.
+#[pyfunction]
+pub fn catenary_state(fx: f64, fz: f64, l0: f64, weight: f64, ea: f64) -> PyResult<StateTuple> {
+    let (s, o) = Cable::new(l0, weight, ea)
+        .and_then(|c| State::new(fx, fz, &c))
+        .and_then(|s| s.outputs().map(|o| (s, o)))
+        .map_err(CoreError)?;
+    let (e, c, d) = (o.endpoint, o.flexibility, o.dendpoint_dl0);
+    Ok((
+        e[0],
+        e[1],
+        c[(0, 0)],
+        c[(0, 1)],
+        c[(1, 0)],
+        c[(1, 1)],
+        d[0],
+        d[1],
+        s.tau_b,
+        s.tau_a,
+        o.strained_length,
+    ))
+}
+
+/// One cable solved between two points: its world stiffness (9, row-major) and the force at
+/// the attachment (3), as one item of `catenary_spatial_batch`; raises on failure.
+#[pyfunction]
+pub fn catenary_spatial(
+    exit_point: [f64; 3],
+    attachment: [f64; 3],
+    l0: f64,
+    weight: f64,
+    ea: f64,
+) -> PyResult<[f64; 12]> {
+    let (a, b) = (Vector3::from(exit_point), Vector3::from(attachment));
+    let sc = Cable::new(l0, weight, ea)
+        .and_then(|c| SpatialCable::solve(&a, &b, &c, &SolveOptions::default()))
+        .map_err(CoreError)?;
+    let k = sc.stiffness_world().map_err(CoreError)?;
+    let f = sc.force_world();
+    let mut out = [0.0; 12];
+    for (o, v) in out.iter_mut().zip(k.transpose().iter().chain(f.iter())) {
+        *o = *v;
+    }
+    Ok(out)
+}
+
 /// Inverse solve of a batch of cables (1-D float64 columns of one length).
 #[pyfunction]
 #[pyo3(signature = (x, z, l0, weight, ea, *, parallel=true, threads=None, max_iter=60,

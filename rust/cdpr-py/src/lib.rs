@@ -84,6 +84,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(catenary::catenary_solve_batch, m)?)?;
     m.add_function(wrap_pyfunction!(catenary::catenary_check_state, m)?)?;
     m.add_function(wrap_pyfunction!(catenary::catenary_check_spatial, m)?)?;
+    m.add_function(wrap_pyfunction!(catenary::catenary_state, m)?)?;
+    m.add_function(wrap_pyfunction!(catenary::catenary_spatial, m)?)?;
     m.add_function(wrap_pyfunction!(catenary::catenary_state_batch, m)?)?;
     m.add_function(wrap_pyfunction!(catenary::catenary_spatial_batch, m)?)?;
     m.add_function(wrap_pyfunction!(catenary::catenary_profile_batch, m)?)?;
