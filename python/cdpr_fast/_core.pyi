@@ -56,7 +56,9 @@ def catenary_solve_batch(
     rtol_position: float = 1e-12,
     rtol_force: float = 1e-11,
 ) -> dict[str, Any]: ...
-def catenary_state(fx: float, fz: float, l0: float, weight: float, ea: float) -> tuple[float, ...]: ...
+def catenary_state(
+    fx: float, fz: float, l0: float, weight: float, ea: float
+) -> tuple[float, ...]: ...
 def catenary_spatial(
     exit_point: list[float] | tuple[float, float, float],
     attachment: list[float] | tuple[float, float, float],

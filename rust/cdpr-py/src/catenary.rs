@@ -141,11 +141,20 @@ pub fn catenary_spatial(
         .map_err(CoreError)?;
     let k = sc.stiffness_world().map_err(CoreError)?;
     let f = sc.force_world();
-    let mut out = [0.0; 12];
-    for (o, v) in out.iter_mut().zip(k.transpose().iter().chain(f.iter())) {
-        *o = *v;
-    }
-    Ok(out)
+    Ok([
+        k[(0, 0)],
+        k[(0, 1)],
+        k[(0, 2)],
+        k[(1, 0)],
+        k[(1, 1)],
+        k[(1, 2)],
+        k[(2, 0)],
+        k[(2, 1)],
+        k[(2, 2)],
+        f[0],
+        f[1],
+        f[2],
+    ])
 }
 
 /// Inverse solve of a batch of cables (1-D float64 columns of one length).
