@@ -4,6 +4,7 @@ progress bar."""
 
 from __future__ import annotations
 
+import html
 import io
 import json
 import subprocess
@@ -181,9 +182,13 @@ def test_report_on_each_robot(path, tmp_path, capsys, home_statics):
         ["report", str(path), "--out", str(out_dir), "--workspace-shape", "3", "2"], capsys
     )
     index = Path(data["index"])
-    assert index == out_dir / "index.html" and index.is_file()
-    assert {"index.html", "report.json", "robot.png", "frf.png"} <= set(data["files"])
-    assert "workspace_frequency.png" in data["files"]
+    assert index == out_dir / "report.html" and index.is_file()
+    assert data["files"] == ["report.html", "report.json"]  # the figures are in the page
+    page = index.read_text()
+    assert '<figure id="workspace_frequency"' in page
+    # The command and the robot file that produced it are echoed on the page.
+    assert f"cdpr-fast report {path} --out {out_dir} --workspace-shape 3 2" in page
+    assert html.escape(path.read_text(encoding="utf-8")) in page
     saved = json.loads((out_dir / "report.json").read_text())
     st = home_statics[path.stem]
     np.testing.assert_allclose(
@@ -195,7 +200,8 @@ def test_report_text_and_no_workspace(tmp_path, capsys):
     args = ["report", str(EXAMPLES / "camera4.toml"), "--out", str(tmp_path), "--no-workspace"]
     assert main([*args, "--loads", "1", "3", "--n-modes", "5"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("Camera4: wrote") and (tmp_path / "index.html").is_file()
+    assert out.startswith(f"Camera4: wrote {tmp_path / 'report.html'} (2 files)")
+    assert (tmp_path / "report.html").is_file()
     assert not list(tmp_path.glob("workspace*.png"))
 
 

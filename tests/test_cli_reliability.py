@@ -54,7 +54,7 @@ def test_report_lists_only_its_own_files(tmp_path, capsys):
     (out_dir / "notes.txt").write_text("mine")
     assert main(["report", CAMERA4, "--out", str(out_dir), "--no-workspace", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert "notes.txt" not in data["files"] and "index.html" in data["files"]
+    assert "notes.txt" not in data["files"] and "report.html" in data["files"]
     assert (out_dir / "notes.txt").read_text() == "mine"
 
 

@@ -1,9 +1,11 @@
-"""Plots (Agg) and the HTML report: each plot draws and returns its Axes; the report's HTML
-references only files it wrote."""
+"""Plots (Agg) and the HTML report: each plot draws and returns its Axes; the report's page
+stands alone (its figures embedded as PNG data URIs), beside its report.json."""
 
 from __future__ import annotations
 
+import base64
 import json
+import re
 import warnings
 from html.parser import HTMLParser
 from pathlib import Path
@@ -19,8 +21,9 @@ import pytest
 from cdpr_fast import dynamics as D
 from cdpr_fast import plotting as P
 from cdpr_fast import statics as S
+from cdpr_fast.analysis import PoseAnalysis
 from cdpr_fast.errors import InvalidInputError
-from cdpr_fast.report import write_report
+from cdpr_fast.report import PAGE, write_report
 from matplotlib.axes import Axes
 
 NAMES = ("r8", "cogiro", "fc8", "camera4")
@@ -39,7 +42,7 @@ def test_plot_robot_draws_cables_chords_and_platform(name, home_statics, robots)
     assert isinstance(ax, Axes) and ax.name == "3d"
     lines = ax.get_lines()
     solid = [ln for ln in lines if ln.get_linestyle() == "-" and len(ln.get_xdata()) == 21]
-    dashed = [ln for ln in lines if ln.get_linestyle() == "--"]
+    dashed = [ln for ln in lines if ln.get_linestyle() == "--" and ln.get_gid() != "footprint"]
     assert len(solid) == robot.m and len(dashed) == robot.m
     # Each profile runs from the exit point to the attachment.
     b = home_statics[name].pose.transform(robot.attachments)
@@ -47,7 +50,63 @@ def test_plot_robot_draws_cables_chords_and_platform(name, home_statics, robots)
         xyz = np.array(ln.get_data_3d()).T
         np.testing.assert_allclose(xyz[0], robot.exit_points[i], atol=1e-12)
         np.testing.assert_allclose(xyz[-1], b[i], atol=1e-9)
+    # The frame's footprint: the hull of the exit points on the floor (z = 0, or the lowest
+    # point drawn when lower), dashed.
+    floor = min(0.0, *(float(np.min(ln.get_data_3d()[2])) for ln in solid))
+    (foot,) = [ln for ln in lines if ln.get_gid() == "footprint"]
+    ring = np.array(foot.get_data_3d()).T
+    assert foot.get_linestyle() == "--" and np.all(ring[:, 2] == floor)
+    np.testing.assert_allclose(ring[0], ring[-1])  # closed
+    hull_xy = {tuple(p) for p in np.round(ring[:, :2], 12)}
+    assert hull_xy <= {tuple(p) for p in np.round(robot.exit_points[:, :2], 12)}
+    corners = robot.exit_points[:, :2]
+    for k in (0, 1):  # the extreme exit points are on it
+        assert ring[:, k].min() == corners[:, k].min() and ring[:, k].max() == corners[:, k].max()
+    # Equal aspect: the box's sides in proportion to the data's ranges.
+    limits = np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
+    spans = limits[:, 1] - limits[:, 0]
+    box = np.asarray(ax.get_box_aspect(), dtype=float)
+    np.testing.assert_allclose(box / box.max(), spans / spans.max(), rtol=1e-9)
+    lo = np.minimum(robot.exit_points.min(axis=0), b.min(axis=0))
+    hi = np.maximum(robot.exit_points.max(axis=0), b.max(axis=0))
+    assert np.all(limits[:, 0] < lo) and np.all(limits[:, 1] > hi)  # markers not clipped
     ax.figure.canvas.draw()
+
+
+@pytest.mark.parametrize("name", ["cogiro", "fc8"])
+def test_plot_robot_sag_scale_exaggerates_the_offset_from_each_chord(name, home_statics, robots):
+    robot, st = robots[name], home_statics[name]
+    true = np.array(
+        [ln.get_data_3d() for ln in P.plot_robot(robot, st, n=31).get_lines()[: 2 * robot.m : 2]]
+    ).transpose(0, 2, 1)
+    ax = P.plot_robot(robot, st, n=31, sag_scale=7.0)
+    drawn = np.array([ln.get_data_3d() for ln in ax.get_lines()[: 2 * robot.m : 2]])
+    drawn = drawn.transpose(0, 2, 1)
+    a, b = true[:, :1], true[:, -1:]
+    e = (b - a) / np.linalg.norm(b - a, axis=-1, keepdims=True)
+
+    def offset(p):
+        d = p - a
+        return d - np.sum(d * e, axis=-1, keepdims=True) * e
+
+    np.testing.assert_allclose(drawn[:, [0, -1]], true[:, [0, -1]], atol=1e-12)  # ends stay
+    np.testing.assert_allclose(offset(drawn), 7.0 * offset(true), atol=1e-9)
+    assert "sag drawn × 7" in ax.get_title()
+    assert "sag" not in P.plot_robot(robot, st).get_title()  # 1: true scale, not stated
+    # "auto": the largest sag drawn as at least SAG_SCALE_FRACTION of the robot's size.
+    k = P.visible_sag_scale(robot, st)
+    sag = float(PoseAnalysis.solve(robot, robot.home_pose).sag.max())
+    pts = np.concatenate([robot.exit_points, st.pose.transform(robot.attachments)])
+    size = float(np.ptp(pts, axis=0).max())
+    assert k >= 1 and (k == 1 or k * sag <= P.SAG_SCALE_FRACTION * size * (1 + 1e-9))
+    if k > 1:
+        assert 2.5 * k * sag > P.SAG_SCALE_FRACTION * size  # rounded down to 1, 2 or 5 × 10^n
+    mantissa = k / 10 ** np.floor(np.log10(k))
+    assert min(abs(mantissa - m) for m in (1, 2, 5)) < 1e-9
+    assert f"× {k:g}" in P.plot_robot(robot, st, sag_scale="auto").get_title() or k == 1
+    for bad in (0.0, -1.0, np.inf, "big", True):
+        with pytest.raises(InvalidInputError, match="sag_scale"):
+            P.plot_robot(robot, st, sag_scale=bad)  # type: ignore[arg-type]
 
 
 def test_plot_robot_spring_statics_draws_straight_cables(home_statics, robots):
@@ -56,7 +115,8 @@ def test_plot_robot_spring_statics_draws_straight_cables(home_statics, robots):
     fig = plt.figure()
     ax3 = fig.add_subplot(projection="3d")
     assert P.plot_robot(robot, st, ax3, annotate=True) is ax3
-    assert not [ln for ln in ax3.get_lines() if ln.get_linestyle() == "--"]
+    dashed = [ln for ln in ax3.get_lines() if ln.get_linestyle() == "--"]
+    assert [ln.get_gid() for ln in dashed] == ["footprint"]  # no chords
 
 
 def test_plot_robot_rejects_2d_axes(home_statics, robots):
@@ -194,6 +254,9 @@ def test_plot_tensions_bars_against_bounds(name, home_statics, robots):
         highs = ax.collections[1].get_segments()
         np.testing.assert_allclose([s[0, 1] for s in highs], robot.tension_max)
     assert ax.get_ylabel() == "tension [N]"
+    # The bounds span more than a decade over the tensions: a log axis (else linear from 0).
+    assert ax.get_yscale() == "log"
+    assert P.plot_tensions(robot, st, scale="linear").get_ylim()[0] == 0.0
     assert [t.get_text() for t in ax.get_xticklabels()] == list(robot.cable_names)
     ax.figure.canvas.draw()
     leg = ax.get_legend().get_window_extent()
@@ -202,6 +265,8 @@ def test_plot_tensions_bars_against_bounds(name, home_statics, robots):
     assert isinstance(P.plot_tensions(robot, spring), Axes)
     with pytest.raises(InvalidInputError, match="statics"):
         P.plot_tensions(robot, None)  # type: ignore[arg-type]
+    with pytest.raises(InvalidInputError, match="scale"):
+        P.plot_tensions(robot, st, scale="symlog")  # type: ignore[arg-type]
 
 
 def _stub_sweep(shuffle: bool):
@@ -233,6 +298,15 @@ def test_plot_workspace_slice_maps_values_to_their_cells(shuffle):
     assert "Hz" in ax.figure.axes[-1].get_ylabel()  # the colorbar
     ax2 = P.plot_workspace_slice(sw, "tensions", axis="x", index=-1, component=1)
     assert ax2.get_xlabel().startswith("y") and ax2.get_ylabel().startswith("z")
+    # Scaled values in another unit (a pose error in mm), and no colour bar on request.
+    fig, ax3 = plt.subplots()
+    P.plot_workspace_slice(sw, "first_frequency_dsm", ax3, index=1, scale=1e3, unit="mHz")
+    scaled = np.ma.filled(ax3.collections[0].get_array(), np.nan).reshape(ys.size, xs.size)
+    np.testing.assert_allclose(scaled, 1e3 * arr)
+    assert fig.axes[-1].get_ylabel() == "first_frequency_dsm [mHz]"
+    fig4, ax4 = plt.subplots()
+    P.plot_workspace_slice(sw, "first_frequency_dsm", ax4, colorbar=False)
+    assert fig4.axes == [ax4]
 
 
 def test_plot_workspace_slice_bad_input():
@@ -245,6 +319,8 @@ def test_plot_workspace_slice_bad_input():
         P.plot_workspace_slice(sw, "first_frequency_dsm", index=2)
     with pytest.raises(InvalidInputError, match="axis"):
         P.plot_workspace_slice(sw, "first_frequency_dsm", axis="w")  # type: ignore[arg-type]
+    with pytest.raises(InvalidInputError, match="scale"):
+        P.plot_workspace_slice(sw, "first_frequency_dsm", scale=0.0)
 
 
 def real_workspace():
@@ -267,60 +343,195 @@ def test_plot_workspace_slice_of_a_real_sweep(robots):
 
 # -- the report --------------------------------------------------------------------------------
 
+PNG = b"\x89PNG\r\n\x1a\n"
+DATA_PNG = "data:image/png;base64,"
+
 
 class _Refs(HTMLParser):
+    """Every ``src``/``href`` of a page, its ``id``s, its figures and its ``<pre>`` blocks."""
+
     def __init__(self) -> None:
         super().__init__()
         self.refs: list[str] = []
+        self.ids: set[str] = set()
+        self.figures: dict[str, str] = {}  # figure id -> its image's src
+        self._figure: str | None = None
 
     def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
         self.refs += [v for k, v in attrs if k in ("src", "href") and v is not None]
+        if a.get("id"):
+            self.ids.add(a["id"])
+        if tag == "figure":
+            self._figure = a.get("id")
+        if tag == "img" and self._figure is not None:
+            self.figures[self._figure] = a.get("src") or ""
 
 
-def _check_page(index: Path) -> list[str]:
-    text = index.read_text(encoding="utf-8")
+def _check_page(page: Path) -> dict[str, bytes]:
+    """The page stands alone: returns its figures (id -> PNG bytes) after checking that every
+    image is an embedded PNG, every link an anchor of the page or report.json beside it, and
+    nothing else is loaded (no script, stylesheet or external link)."""
+    text = page.read_text(encoding="utf-8")
     parser = _Refs()
     parser.feed(text)
     for ref in parser.refs:
-        assert "://" not in ref and not ref.startswith("/"), ref
-        assert (index.parent / ref).is_file(), ref
+        if ref.startswith(DATA_PNG):
+            assert base64.b64decode(ref[len(DATA_PNG) :], validate=True)[:8] == PNG
+        elif ref.startswith("#"):
+            assert ref[1:] in parser.ids, ref
+        else:  # the one file link: the numbers beside the page, not needed to read it
+            assert ref == "report.json" and (page.parent / ref).is_file(), ref
     assert "<link" not in text and "<script" not in text and "@import" not in text
-    assert "http" not in text
-    return parser.refs
+    assert "url(" not in text
+    # No web address outside the echoed robot file.
+    assert "http" not in re.sub(r"<pre><code>.*?</code></pre>", "", text, flags=re.S)
+    assert all(src.startswith(DATA_PNG) for src in parser.figures.values())
+    return {k: base64.b64decode(v[len(DATA_PNG) :]) for k, v in parser.figures.items()}
 
 
 @pytest.mark.parametrize("name", ["r8", "cogiro"])
-def test_report_writes_html_and_figures(name, tmp_path, robots, home_statics):
+def test_report_writes_one_page_and_its_numbers(name, tmp_path, robots, home_statics):
     robot = robots[name]
-    index = write_report(robot, tmp_path / "out", workspace_shape=(3, 3))
-    assert index == tmp_path / "out" / "index.html" and index.is_file()
-    refs = _check_page(index)
-    pngs = {r for r in refs if r.endswith(".png")}
+    page = write_report(robot, tmp_path / "out", workspace_shape=(3, 3))
+    assert page == tmp_path / "out" / PAGE and page.is_file()
+    # The page, the numbers and the manifest: no figure files beside them.
+    assert sorted(p.name for p in page.parent.iterdir()) == [
+        ".cdpr_fast_report.json",
+        "report.html",
+        "report.json",
+    ]
+    figures = _check_page(page)
     assert {
-        "robot.png",
-        "pose_error.png",
-        "frequencies.png",
-        "frf.png",
-        "workspace_frequency.png",
-        "workspace_pose_error.png",
-    } <= pngs
-    for png in pngs:
-        assert (index.parent / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    data = json.loads((index.parent / "report.json").read_text())
+        "robot",
+        "tensions",
+        "pose_error",
+        "frequencies",
+        "frf",
+        "workspace_frequency",
+        "workspace_pose_error",
+    } <= set(figures)
+    data = json.loads((page.parent / "report.json").read_text())
     st = home_statics[name]
     np.testing.assert_allclose(data["statics"]["catenary"]["tensions"], st.tensions, rtol=1e-15)
     assert len(data["workspace"]["status_frequency"]) == 9
-    html = index.read_text()
+    html = page.read_text()
     for section in ("Statics", "Cartesian stiffness", "Pose error", "Natural frequencies", "FRF"):
         assert section in html or section.lower() in html.lower()
 
 
+def _text(html: str) -> str:
+    """The page's text, tags removed and entities decoded."""
+    from html import unescape
+
+    return unescape(re.sub(r"<[^>]+>", "", html))
+
+
+def test_report_echoes_its_input_and_states_its_assumptions(tmp_path, robots):
+    robot = robots["camera4"]
+    page = write_report(robot, tmp_path / "a", loads=[1.0], n_modes=3, workspace_shape=None)
+    html = page.read_text()
+    text = _text(html)
+    # The robot file, collapsible: by default as the package writes it.
+    body = re.search(r"<details><summary>[^<]*</summary><pre><code>(.*?)</code></pre>", html, re.S)
+    assert body is not None
+    from html import unescape
+
+    assert unescape(body.group(1)) == robot.to_toml_string()
+    # The call that wrote it, with its arguments.
+    assert (
+        f"write_report(<Robot 'Camera4'>, '{tmp_path / 'a'}', pose=None, loads=[1.0], "
+        "n_modes=3, workspace_shape=None)" in text
+    )
+    # The assumptions, with this pose's numbers.
+    data = json.loads((page.parent / "report.json").read_text())
+    ax = data["assumptions"]["axial_inertia"]
+    an = PoseAnalysis.solve(robot, robot.home_pose)
+    assert ax["axial_frequency"] == pytest.approx(float(an.axial_frequencies.min()), rel=1e-12)
+    assert ax["frequency"] >= data["frf"]["fmax"]
+    assert ax["fraction"] == pytest.approx(ax["frequency"] / ax["axial_frequency"])
+    assert data["command"].startswith("write_report(")
+    for words in (
+        "Assumptions",
+        "Fixed exit points",
+        "pulley kinematics",
+        "shallow-sag",
+        "Irvine–Caughey",
+        "No axial inertia",
+        f"{100 * ax['fraction']:.3g} % of the lowest first axial frequency",
+        "1.05 ×",
+        "frequencies in Hz",
+        "SI",
+    ):
+        assert words in text, words
+    assert ("No warnings." in text) == (not data["warnings"])
+    # Given text and an argv (as the CLI passes them) are echoed as they are.
+    toml = "# my robot file\n" + robot.to_toml_string()
+    page = write_report(
+        robot,
+        tmp_path / "b",
+        loads=[1.0],
+        n_modes=3,
+        workspace_shape=None,
+        command=["cdpr-fast", "report", "my robot.toml", "--out", "b"],
+        robot_toml=toml,
+    )
+    text = _text(page.read_text())
+    assert "cdpr-fast report 'my robot.toml' --out b" in text and "# my robot file" in text
+    for bad in ({"command": 3}, {"command": [b"x"]}, {"robot_toml": b"x"}):
+        with pytest.raises(InvalidInputError, match=next(iter(bad))):
+            write_report(robot, tmp_path / "c", workspace_shape=None, **bad)
+    assert not (tmp_path / "c").exists()
+
+
+def test_report_warnings_are_listed(tmp_path, robots, monkeypatch):
+    from cdpr_fast import report as R
+
+    plot = R.plot_tensions
+
+    def plot_and_warn(*args, **kwargs):
+        warnings.warn("something to know", UserWarning, stacklevel=2)
+        return plot(*args, **kwargs)
+
+    monkeypatch.setattr(R, "plot_tensions", plot_and_warn)
+    page = write_report(robots["camera4"], tmp_path, loads=[1.0], n_modes=3, workspace_shape=None)
+    text = _text(page.read_text())
+    assert "something to know" in text and "No warnings." not in text
+
+
+def test_report_figures_units_and_sag_scale(tmp_path, robots):
+    robot = robots["cogiro"]
+    page = write_report(robot, tmp_path / "out", workspace_shape=(3, 3))
+    html = page.read_text()
+    figures = _check_page(page)
+    captions = dict(re.findall(r'<figure id="([^"]+)".*?<figcaption>(.*?)</figcaption>', html))
+    assert set(captions) == set(figures)
+    units = {
+        "robot": "in m",
+        "tensions": "[N]",
+        "pose_error": "[mm]",
+        "frequencies": "[Hz]",
+        "frf": "[m/N]",
+        "workspace_frequency": "[Hz]",
+        "workspace_pose_error": "[mm]",
+        "workspace_cable_modes": "[-]",
+    }
+    for fig_id, caption in captions.items():
+        assert units[fig_id] in caption, fig_id
+    data = json.loads((page.parent / "report.json").read_text())
+    k = data["assumptions"]["sag_drawn_scale"]
+    st = S.inverse_statics(robot, robot.home_pose)
+    assert k == P.visible_sag_scale(robot, st, 0.05) > 1  # CoGiRo's sag is 0.2 % of a chord
+    assert f"drawn {k:g} times its true size" in captions["robot"]
+    assert "sag [mm]" in html and "ΔL0 [mm]" in html
+
+
 def test_report_frf_peaks_tension_chart_and_maps(tmp_path, robots):
     robot = robots["cogiro"]
-    index = write_report(robot, tmp_path / "out", workspace_shape=(3, 3))
-    refs = _check_page(index)
-    assert {"tensions.png", "frf.png", "workspace_frequency.png"} <= set(refs)
-    data = json.loads((index.parent / "report.json").read_text())
+    page = write_report(robot, tmp_path / "out", workspace_shape=(3, 3))
+    figures = _check_page(page)
+    assert {"tensions", "frf", "workspace_frequency"} <= set(figures)
+    data = json.loads((page.parent / "report.json").read_text())
     frf = data["frf"]
     assert frf["dof"] == 2 and frf["peaks"]
     band = data["dsm_band"]
@@ -329,11 +540,11 @@ def test_report_frf_peaks_tension_chart_and_maps(tmp_path, robots):
         assert pk["mode_frequency"] == band["frequencies"][pk["mode_index"]]
         assert pk["label"] == band["labels"][pk["mode_index"]]
     assert any(pk["label"] == "platform" for pk in frf["peaks"])
-    text = index.read_text()
+    text = page.read_text()
     assert "Frequency response" in text and "peak [Hz]" in text and "τ_min" in text
     # The cable-mode interference map once the sweep has that quantity.
     have_near = "cable_modes_near_first_platform_mode" in data["workspace"]["data"]
-    assert ("workspace_cable_modes.png" in refs) == have_near
+    assert ("workspace_cable_modes" in figures) == have_near
     # The mode table pairs the static models' modes with the DSM's platform modes by shape.
     pairs = data["mode_pairs"]
     sel = pairs["dsm"]
@@ -358,11 +569,11 @@ def test_report_frf_peaks_tension_chart_and_maps(tmp_path, robots):
 def test_report_with_the_real_workspace(tmp_path, robots):
     real_workspace()
     calls = []
-    index = write_report(
+    page = write_report(
         robots["cogiro"], tmp_path, workspace_shape=(4, 3), progress=lambda *a: calls.append(a)
     )
-    refs = _check_page(index)
-    assert "workspace_frequency.png" in refs and "workspace_pose_error.png" in refs
+    figures = _check_page(page)
+    assert "workspace_frequency" in figures and "workspace_pose_error" in figures
     # Progress through the callback: steps done of their total, ending at the total.
     done = [d for d, _ in calls]
     assert calls[0][0] == 0 and done == sorted(done) and calls[-1][0] == calls[-1][1]
@@ -378,4 +589,4 @@ def test_report_bad_input(tmp_path, robots):
         write_report(robot, tmp_path, workspace_shape=(3,))  # type: ignore[arg-type]
     with pytest.raises(InvalidInputError, match="pose"):
         write_report(robot, tmp_path, pose=[0, 0, np.nan])
-    assert not (tmp_path / "index.html").exists()
+    assert not (tmp_path / PAGE).exists()

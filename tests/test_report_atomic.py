@@ -1,11 +1,13 @@
 """write_report writes a whole report or nothing: into a temporary sibling directory, moved into
 place once complete; an error or Ctrl-C midway leaves the target as it was; a re-run replaces
-the files of the previous report (stale figures included) and leaves other files alone."""
+the files of the previous report (report.html, report.json; the figure files and index.html of
+an older version's report removed) and leaves other files alone."""
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import signal
 from pathlib import Path
@@ -18,9 +20,10 @@ import matplotlib.pyplot as plt
 import pytest
 from cdpr_fast import report as R
 from cdpr_fast.errors import InvalidInputError
-from cdpr_fast.report import MANIFEST, report_files, write_report
+from cdpr_fast.report import MANIFEST, OLDER_REPORT_FILES, PAGE, report_files, write_report
 
-WORKSPACE_FIGURES = {"workspace_frequency.png", "workspace_pose_error.png"}
+WORKSPACE_FIGURES = {"workspace_frequency", "workspace_pose_error"}
+"""Ids of the workspace figures in the page (embedded, so no file of their own)."""
 
 
 @pytest.fixture(autouse=True)
@@ -47,17 +50,25 @@ def _raise(exc):
     return fail
 
 
-def _assert_complete(out: Path) -> list[str]:
-    """``out`` holds one complete report: every file its manifest and page name exists."""
+def _figures(out: Path) -> set[str]:
+    """Ids of the figures embedded in the page of ``out``."""
+    return set(re.findall(r'<figure id="([^"]+)"', (out / PAGE).read_text()))
+
+
+def _assert_complete(out: Path) -> set[str]:
+    """``out`` holds one complete report: the page, its numbers and a manifest naming both;
+    returns the ids of the page's figures (every one embedded)."""
     files = report_files(out)
-    assert {"index.html", "report.json", "robot.png", "frf.png"} <= set(files)
+    assert files == ["report.html", "report.json"]
     listed = json.loads((out / MANIFEST).read_text())["files"]
     assert sorted(listed) == files
-    html = (out / "index.html").read_text()
-    for name in files:
-        if name.endswith(".png"):
-            assert f'src="{name}"' in html
-    return files
+    html = (out / PAGE).read_text()
+    assert html.startswith("<!DOCTYPE html>") and html.rstrip().endswith("</html>")
+    figures = _figures(out)
+    assert {"robot", "frf"} <= figures
+    assert html.count('src="data:image/png;base64,') == len(figures)
+    json.loads((out / "report.json").read_text())  # whole
+    return figures
 
 
 @pytest.fixture(scope="module")
@@ -93,34 +104,70 @@ def test_failure_into_a_new_directory_leaves_nothing(exc, where, tmp_path, camer
     [
         (KeyboardInterrupt, "plot_frf"),
         (RuntimeError("disk on fire"), "plot_workspace_slice"),
-        (KeyboardInterrupt, "_modes_section"),  # every figure written, the page not yet
+        (KeyboardInterrupt, "_modes_section"),  # every figure drawn, the page not yet
     ],
 )
 def test_failed_rerun_keeps_the_old_report(exc, where, old_report, camera4, monkeypatch):
     before = _snapshot(old_report)
     monkeypatch.setattr(R, where, _raise(exc))
     with pytest.raises(type(exc) if isinstance(exc, BaseException) else exc):
-        # Other loads: the pose-error figure (written before each failure) differs.
+        # Other loads: the pose-error figure (drawn before each failure) differs.
         _write(camera4, old_report, workspace_shape=(2, 2), loads=(2.0,))
     assert _snapshot(old_report) == before
     assert list(old_report.parent.iterdir()) == [old_report]  # the temporary one is gone
 
 
-def test_rerun_removes_stale_figures_and_keeps_other_files(old_report, camera4):
-    assert WORKSPACE_FIGURES <= set(_assert_complete(old_report))
+@pytest.mark.parametrize("exc", [KeyboardInterrupt, OSError(28, "No space left on device")])
+def test_failure_writing_the_page_keeps_the_old_report(exc, old_report, camera4, monkeypatch):
+    # The numbers are written into the temporary directory, the page fails: nothing moves.
+    write_text = Path.write_text
+    written = []
+
+    def fail_on_the_page(self, *args, **kwargs):
+        if self.name == PAGE and self.parent != old_report:
+            raise exc
+        written.append(self.name)
+        return write_text(self, *args, **kwargs)
+
+    before = _snapshot(old_report)
+    monkeypatch.setattr(Path, "write_text", fail_on_the_page)
+    with pytest.raises(type(exc) if isinstance(exc, BaseException) else exc):
+        _write(camera4, old_report, loads=(2.0,))
+    assert "report.json" in written
+    assert _snapshot(old_report) == before
+    assert list(old_report.parent.iterdir()) == [old_report]
+
+
+def test_rerun_replaces_the_report_and_keeps_other_files(old_report, camera4):
+    assert WORKSPACE_FIGURES <= _assert_complete(old_report)
     (old_report / "extra.png").write_bytes(b"user figure")
     (old_report / "sub").mkdir()
-    (old_report / "sub" / "frf.png").write_bytes(b"user's too")
-    index = _write(camera4, old_report)  # no workspace maps this time
-    assert index == old_report / "index.html"
-    files = _assert_complete(old_report)
-    assert not WORKSPACE_FIGURES & set(files)
-    assert not any((old_report / f).exists() for f in WORKSPACE_FIGURES)
-    assert "Workspace maps skipped" in index.read_text()
+    (old_report / "sub" / "report.html").write_bytes(b"user's too")
+    page = _write(camera4, old_report)  # no workspace maps this time
+    assert page == old_report / PAGE
+    figures = _assert_complete(old_report)
+    assert not WORKSPACE_FIGURES & figures  # the new page, without the stale maps
+    assert "Workspace maps skipped" in page.read_text()
     assert (old_report / "notes.txt").read_text() == "mine"
     assert (old_report / "extra.png").read_bytes() == b"user figure"
-    assert (old_report / "sub" / "frf.png").read_bytes() == b"user's too"
+    assert (old_report / "sub" / "report.html").read_bytes() == b"user's too"
     assert list(old_report.parent.iterdir()) == [old_report]
+
+
+def test_rerun_over_an_older_report_with_figure_files(tmp_path, camera4):
+    # A report of the version that wrote index.html and its figures as PNG files, listed in its
+    # manifest: they are all removed (the new page embeds its figures), the user's files kept.
+    out = tmp_path / "older"
+    out.mkdir()
+    older = ["index.html", "report.json", "robot.png", "frf.png", "workspace_frequency.png"]
+    for name in older:
+        (out / name).write_bytes(b"old " + name.encode())
+    (out / MANIFEST).write_text(json.dumps({"generator": "cdpr_fast", "files": older}))
+    (out / "mine.png").write_bytes(b"keep")
+    _write(camera4, out)
+    _assert_complete(out)
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "mine.png", PAGE, "report.json"]
+    assert set(older) - {"report.json"} <= set(OLDER_REPORT_FILES)
 
 
 def test_rerun_over_a_report_without_manifest(tmp_path, camera4):
@@ -128,11 +175,13 @@ def test_rerun_over_a_report_without_manifest(tmp_path, camera4):
     out = tmp_path / "old"
     out.mkdir()
     (out / "index.html").write_text("<html>old</html>")
+    (out / "report.html").write_text("<html>old too</html>")
     (out / "workspace_frequency.png").write_bytes(b"stale")
     (out / "mine.png").write_bytes(b"keep")
     _write(camera4, out)
     _assert_complete(out)
-    assert (out / "index.html").read_text().startswith("<!DOCTYPE html>")
+    assert (out / PAGE).read_text().startswith("<!DOCTYPE html>")
+    assert not (out / "index.html").exists()
     assert not (out / "workspace_frequency.png").exists()
     assert (out / "mine.png").read_bytes() == b"keep"
 
@@ -164,8 +213,8 @@ def test_ctrl_c_while_moving_files_in_is_held_until_the_report_is_whole(
     with pytest.raises(KeyboardInterrupt):
         _write(camera4, old_report)
     assert len(calls) > 1
-    files = _assert_complete(old_report)  # the new report, whole
-    assert not WORKSPACE_FIGURES & set(files)
+    figures = _assert_complete(old_report)  # the new report, whole
+    assert not WORKSPACE_FIGURES & figures
     assert (old_report / "notes.txt").read_text() == "mine"
     assert list(old_report.parent.iterdir()) == [old_report]
 
@@ -196,7 +245,7 @@ def test_a_parent_without_write_permission(old_report, camera4, monkeypatch):
 
     monkeypatch.setattr(Path, "mkdir", refuse_siblings)
     _write(camera4, old_report)
-    assert not WORKSPACE_FIGURES & set(_assert_complete(old_report))
+    assert not WORKSPACE_FIGURES & _assert_complete(old_report)
     assert sorted(p.name for p in old_report.iterdir() if p.is_dir()) == []
     assert (old_report / "notes.txt").read_text() == "mine"
 
@@ -225,10 +274,10 @@ def test_out_dir_that_is_a_file(tmp_path, camera4):
 
 
 def test_a_directory_in_the_way_of_a_report_file(old_report, camera4):
-    (old_report / "robot.png").unlink()
-    (old_report / "robot.png").mkdir()
+    (old_report / "report.json").unlink()
+    (old_report / "report.json").mkdir()
     before = _snapshot(old_report)
-    with pytest.raises(InvalidInputError, match=r"robot\.png"):
+    with pytest.raises(InvalidInputError, match=r"report\.json"):
         _write(camera4, old_report)
-    assert _snapshot(old_report) == before and (old_report / "robot.png").is_dir()
+    assert _snapshot(old_report) == before and (old_report / "report.json").is_dir()
     assert list(old_report.parent.iterdir()) == [old_report]

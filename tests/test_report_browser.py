@@ -1,9 +1,11 @@
 """The report in a real browser: headless Chromium loads the page and every image on it.
 
-The page is opened as a user would open it (``file://``); a probe page next to it loads each
-image the report references with the browser's own decoder and records which ones failed, and
-Chromium's ``--dump-dom`` returns the result. A screenshot of the report is written too, for
-the eye (``CDPR_REPORT_SCREENSHOT=path`` keeps it).
+The page is opened as a user would open it (``file://``), alone: it is copied into an empty
+directory first, since it must work when sent without the files beside it. A probe page next to
+it loads the report in a frame and, once the report has loaded, inspects every ``<img>`` of the
+report's own document (the figures are embedded as PNG ``data:`` URIs, decoded by the browser)
+and records which ones failed; Chromium's ``--dump-dom`` returns the result. A screenshot of the
+report is written too, for the eye (``CDPR_REPORT_SCREENSHOT=path`` keeps it).
 """
 
 from __future__ import annotations
@@ -24,19 +26,28 @@ if CHROMIUM is None and os.environ.get("CI"):
 pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed")
 
 IMG = re.compile(r'<img\s[^>]*src="([^"]+)"')
-PROBE = """<!doctype html><html><body><pre id="out">pending</pre><script>
-const names = {names};
-let left = names.length, bad = [];
-function done() {{ document.getElementById("out").textContent =
-  "loaded " + (names.length - bad.length) + " of " + names.length +
-  (bad.length ? " failed: " + bad.join(", ") : ""); }}
-if (!left) done();
-for (const n of names) {{
-  const im = new Image();
-  im.onload = () => {{ if (!(im.naturalWidth > 0)) bad.push(n); if (!--left) done(); }};
-  im.onerror = () => {{ bad.push(n); if (!--left) done(); }};
-  im.src = n;
-}}
+PROBE = """<!doctype html><html><body><pre id="out">pending</pre>
+<iframe id="page" src="{page}" width="1200" height="800"></iframe><script>
+const frame = document.getElementById("page");
+frame.onload = () => {{
+  let doc;
+  try {{ doc = frame.contentDocument; }} catch (e) {{ doc = null; }}
+  const out = document.getElementById("out");
+  if (!doc) {{ out.textContent = "no access to the page"; return; }}
+  const images = Array.from(doc.images);
+  let left = images.length, bad = [];
+  const done = () => {{ out.textContent = "loaded " + (images.length - bad.length) + " of " +
+    images.length + (bad.length ? " failed: " + bad.join(", ") : "") +
+    "; sections " + doc.querySelectorAll("h2").length; }};
+  const check = (im, k) => {{ if (!(im.naturalWidth > 0)) bad.push(im.alt.slice(0, 40) || k);
+    if (!--left) done(); }};
+  if (!left) done();
+  images.forEach((im, k) => {{
+    if (im.complete) {{ check(im, k); return; }}
+    im.onload = () => check(im, k);
+    im.onerror = () => {{ bad.push(k); if (!--left) done(); }};
+  }});
+}};
 </script></body></html>"""
 
 
@@ -60,20 +71,26 @@ def chromium(*args: str, timeout: float = 60) -> subprocess.CompletedProcess[str
 
 def test_report_page_and_every_image_load_in_chromium(r8, tmp_path):
     out = report.write_report(r8, tmp_path / "rep", workspace_shape=(4, 4))
-    page = out if out.suffix == ".html" else out / "index.html"
+    assert out.name == report.PAGE
+    # Sent alone: the page without report.json or anything else beside it.
+    alone = tmp_path / "mail"
+    alone.mkdir()
+    page = Path(shutil.copy(out, alone / "report.html"))
     text = page.read_text(encoding="utf-8")
-    names = [html.unescape(n) for n in IMG.findall(text)]
-    assert names, "the report has no image"
-    # Every image is a file the report wrote (no external link).
-    for n in names:
-        assert not re.match(r"^[a-z]+://", n) or n.startswith("data:"), n
+    srcs = [html.unescape(n) for n in IMG.findall(text)]
+    assert srcs, "the report has no image"
+    # Every image is embedded (nothing to fetch, no external link).
+    for n in srcs:
+        assert n.startswith("data:image/png;base64,"), n[:60]
     probe = page.parent / "_probe.html"
-    probe.write_text(PROBE.format(names=repr(names)), encoding="utf-8")
-    dom = chromium("--virtual-time-budget=10000", "--dump-dom", probe.as_uri())
+    probe.write_text(PROBE.format(page=page.name), encoding="utf-8")
+    dom = chromium("--virtual-time-budget=15000", "--dump-dom", probe.as_uri(), timeout=90)
     probe.unlink()
     result = re.search(r'<pre id="out">([^<]*)</pre>', dom.stdout)
     assert result, f"chromium did not run the probe: {dom.stderr[-500:]}"
-    assert result.group(1) == f"loaded {len(names)} of {len(names)}", result.group(1)
+    n_sections = text.count("<h2")
+    expected = f"loaded {len(srcs)} of {len(srcs)}; sections {n_sections}"
+    assert result.group(1) == expected, result.group(1)
     # And the page itself renders (a screenshot of some size is produced).
     shot = Path(os.environ.get("CDPR_REPORT_SCREENSHOT", tmp_path / "report.png"))
     run = chromium("--window-size=1400,3000", f"--screenshot={shot}", page.as_uri())

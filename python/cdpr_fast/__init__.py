@@ -18,6 +18,8 @@ cable_modes
     The deflected shape of each cable along its arc in a mode (closed-form cable DSM).
 workspace
     Sweeps over many poses (grids, Dask), with per-pose status.
+datasets
+    Every result as an xarray dataset and a file (.nc, .csv, .json), and back.
 analysis
     What the command line prints and the report shows, computed once.
 plotting, report, cli

@@ -529,6 +529,38 @@ class PoseAnalysis:
         e = e / np.linalg.norm(e, axis=-1, keepdims=True)
         return np.asarray(np.linalg.norm(np.cross(prof - a, e), axis=-1).max(axis=1))
 
+    @cached_property
+    def axial_frequencies(self) -> FloatArray:
+        """First axial frequency of each cable, shape (m,) [Hz].
+
+        ``(1/2l)√(EA/ρ)`` at the chord ``l``: the DSM neglects axial inertia, an error of order
+        ``(f/f_ax)²`` at frequency ``f`` (docs/dynamics.md#limits-and-validity).
+        """
+        return np.asarray(self.cable_parameters["axial_frequency"], dtype=float) / (2 * np.pi)
+
+    def axial_reach(self, frequency: float) -> dict[str, Any]:
+        """How far ``frequency`` [Hz] reaches towards the lowest axial cable frequency.
+
+        Returns
+        -------
+        dict
+            ``frequency`` [Hz], ``axial_frequency`` (the lowest of the cables) [Hz], ``cable``
+            (its name), ``fraction`` (``frequency / axial_frequency``), ``error`` (its square,
+            the order of the relative error of neglecting axial inertia) and ``limit``
+            (:data:`~cdpr_fast.dynamics.AXIAL_WARNING_RATIO`, where the package warns).
+        """
+        f_ax = self.axial_frequencies
+        k = int(np.argmin(f_ax))
+        fraction = float(frequency) / float(f_ax[k])
+        return {
+            "frequency": float(frequency),
+            "axial_frequency": float(f_ax[k]),
+            "cable": self.robot.cable_names[k],
+            "fraction": fraction,
+            "error": fraction**2,
+            "limit": AXIAL_WARNING_RATIO,
+        }
+
     # -- stiffness ----------------------------------------------------------------------------
 
     @cached_property

@@ -47,6 +47,7 @@ from .analysis import (
     MAX_WORKSPACE_POSES,
     MODE_METHODS,
     STIFFNESS_MODELS,
+    PoseAnalysis,
     ProgressCallback,
     check_limit,
     default_frf_band,
@@ -57,6 +58,17 @@ from .analysis import (
     statics_data,
     stiffness_data,
     workspace_data,
+)
+from .datasets import (
+    FORMATS,
+    check_output,
+    require_xarray,
+    stack,
+    stiffness_dataset,
+    sweep_units,
+    with_frf_peaks,
+    with_pose,
+    write,
 )
 from .errors import CdprError, InvalidInputError
 from .pose import Pose
@@ -158,8 +170,61 @@ def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]], floatfmt: str 
     return "\n".join([line, "-" * len(line), *body])
 
 
+# -- result files (--out) ---------------------------------------------------------------------
+
+
+def _opt_out(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="also write the results to FILE, by extension: .nc (netCDF), .csv (a table, units "
+        "in the header), .json; needs xarray (docs/results.md)",
+    )
+    p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
+
+
+def _out_path(args: argparse.Namespace) -> Path | None:
+    """``--out``, checked before any work: its extension, its directory, an existing file."""
+    if getattr(args, "out", None) is None:
+        return None
+    out = Path(args.out)
+    if out.suffix.lower() not in FORMATS:
+        raise InvalidInputError.of(
+            "--out", f"expected a file name ending in .nc, .csv or .json, got {out.name!r}"
+        )
+    if os.path.lexists(out) and not args.overwrite:
+        raise InvalidInputError.of("--out", f"{out} exists (pass --overwrite to replace it)")
+    try:
+        check_output(out, overwrite=True)
+    except InvalidInputError as exc:
+        raise InvalidInputError.of("--out", str(exc).removeprefix("path: ")) from None
+    require_xarray()
+    return out
+
+
+def _write_out(dataset: Any, out: Path, args: argparse.Namespace) -> str:
+    """Write ``dataset`` to ``--out`` (whole or not at all); its path."""
+    return str(write(dataset, out, overwrite=bool(args.overwrite)))
+
+
+def _wrote(text: str, d: dict[str, Any]) -> str:
+    return text + (f"\nwrote {d['out']}" if d.get("out") else "")
+
+
+# -- statics, stiffness -----------------------------------------------------------------------
+
+
 def _cmd_statics(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    d = statics_data(robot, pose)
+    out = _out_path(args)
+    if out is None:
+        d = statics_data(robot, pose)
+    else:
+        an = PoseAnalysis.solve(robot, pose)
+        d = an.statics_table()
+        members = {"catenary": an.catenary.to_xarray(), "spring": an.spring.to_xarray()}
+        d["out"] = _write_out(stack(members, "model"), out, args)
     c, s = d["catenary"], d["spring"]
     rows = [
         [
@@ -191,16 +256,26 @@ def _cmd_statics(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[di
         )
         + f"\ncatenary residual {c['residual']:.2e} N after {c['nit']} iterations"
     )
-    return d, text
+    return d, _wrote(text, d)
 
 
 def _cmd_stiffness(
     robot: Robot, pose: Pose, args: argparse.Namespace
 ) -> tuple[dict[str, Any], str]:
-    d = stiffness_data(robot, pose)
+    out = _out_path(args)
+    if out is None:
+        d = stiffness_data(robot, pose)
+    else:
+        an = PoseAnalysis.solve(robot, pose)
+        d = an.stiffness_table()
+        d["out"] = _write_out(stiffness_dataset(robot, pose, an.stiffness_matrices), out, args)
     labels = ["x", "y", "z", "rx", "ry", "rz"][: robot.dof]
     rows = [
-        [lab, *(float(d[m]["matrix"][i, i]) for m in STIFFNESS_MODELS)]
+        [
+            lab,
+            "N/m" if i < 3 else "N m/rad",
+            *(float(d[m]["matrix"][i, i]) for m in STIFFNESS_MODELS),
+        ]
         for i, lab in enumerate(labels)
     ]
     eig = [
@@ -210,10 +285,10 @@ def _cmd_stiffness(
     head = ["", "catenary", "spring", "spring-geom."]
     text = (
         f"{robot.name}: Cartesian stiffness at pose {np.round(pose.as_array(), 6).tolist()}\n"
-        f"diagonal [N/m | N m/rad]\n{_table(head, rows, '.4e')}\n\n"
+        f"diagonal [N/m | N m/rad]\n{_table(['', 'unit', *head[1:]], rows, '.4e')}\n\n"
         f"eigenvalues\n{_table(head, eig, '.4e')}"
     )
-    return d, text
+    return d, _wrote(text, d)
 
 
 # -- modes ------------------------------------------------------------------------------------
@@ -227,18 +302,41 @@ def _cmd_modes(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict
     platform_modes = args.platform_modes
     if platform_modes is None and not plain:
         platform_modes = DEFAULT_PLATFORM_MODES
-    d = modes_data(
-        robot,
-        pose,
-        n_modes=n_modes,
-        fmax=args.fmax,
-        max_modes=args.max_modes,
-        platform_modes=platform_modes,
-    )
+    options: dict[str, Any] = {
+        "n_modes": n_modes,
+        "fmax": args.fmax,
+        "max_modes": args.max_modes,
+        "platform_modes": platform_modes,
+    }
+    out = _out_path(args)
+    if out is None:
+        d = modes_data(robot, pose, **options)
+    else:
+        an = PoseAnalysis.solve(robot, pose)
+        d = an.modes_table(**options)
+        d["out"] = _write_out(_modes_dataset(an, d, args.max_modes), out, args)
     parts = [_modes_list_text(robot, pose, d, args)] if plain else []
     if platform_modes is not None:
         parts.append(_platform_modes_text(robot, pose, d["platform_modes"]))
-    return d, "\n\n".join(parts)
+    return d, _wrote("\n\n".join(parts), d)
+
+
+def _modes_dataset(an: PoseAnalysis, d: dict[str, Any], max_modes: int) -> Any:
+    """The modes of the table ``d`` side by side along ``modes``, as one dataset.
+
+    Each method's plain list (``spring``, ``spring-geometric``, ``sag-static``, ``dsm``) and the
+    platform-mode selection (``dsm-platform``), as computed for the table (kept by ``an``, not
+    searched again).
+    """
+    lists: dict[str, Any] = {
+        m: an.modes(m, n_modes=d["n_modes"], fmax=d["fmax"], max_modes=max_modes).to_xarray()
+        for m in MODE_METHODS
+    }
+    if "platform_modes" in d:
+        k = d["platform_modes"]["platform_modes"]
+        selection = an.mode_pairs(platform_modes=k, max_modes=max_modes)["dsm"]
+        lists["dsm-platform"] = selection.to_xarray()
+    return with_pose(stack(lists, "modes"), an.robot, an.pose)
 
 
 def _modes_list_text(robot: Robot, pose: Pose, d: dict[str, Any], args: argparse.Namespace) -> str:
@@ -376,6 +474,7 @@ def _opts_modes(p: argparse.ArgumentParser) -> None:
         f"{DEFAULT_PLATFORM_MODES}, when neither --n-modes nor --fmax is given)",
     )
     _opt_max_modes(p)
+    _opt_out(p)
 
 
 def _opt_max_modes(p: argparse.ArgumentParser) -> None:
@@ -393,16 +492,30 @@ def _opt_max_modes(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_frf(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    d = frf_data(
-        robot,
-        pose,
-        fmin=args.fmin,
-        fmax=args.fmax,
-        n=args.n,
-        dof=args.dof,
-        damping=args.damping,
-        max_frequencies=args.max_frequencies,
-    )
+    options: dict[str, Any] = {
+        "fmin": args.fmin,
+        "fmax": args.fmax,
+        "n": args.n,
+        "dof": args.dof,
+        "damping": args.damping,
+        "max_frequencies": args.max_frequencies,
+    }
+    out = _out_path(args)
+    if out is None:
+        d = frf_data(robot, pose, **options)
+    else:
+        an = PoseAnalysis.solve(robot, pose)
+        d = an.frf_table(**options)
+        lo = an.frf_band[0] if args.fmin is None else args.fmin
+        hi = an.frf_band[1] if args.fmax is None else args.fmax
+        # The FRF of the table (the same frequencies), whole: every entry H_ij.
+        frf = an.frf(
+            np.linspace(lo, hi, args.n),
+            damping=args.damping,
+            max_frequencies=args.max_frequencies,
+        )
+        ds = with_frf_peaks(with_pose(frf.to_xarray(), robot, pose), d["peaks"], args.dof)
+        d["out"] = _write_out(ds, out, args)
     name = ["x", "y", "z", "rx", "ry", "rz"][d["dof"]]
     unit = "m/N" if d["dof"] < 3 else "rad/(N m)"
     peaks = d["peaks"]
@@ -438,7 +551,7 @@ def _cmd_frf(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[s
             f"\n{n_plat} of {len(peaks)} peaks are platform modes (each peak is tied to the DSM "
             "mode within its half-power band with the largest modal term; # from the lowest)"
         )
-    return d, text
+    return d, _wrote(text, d)
 
 
 def _opts_frf(p: argparse.ArgumentParser) -> None:
@@ -468,6 +581,7 @@ def _opts_frf(p: argparse.ArgumentParser) -> None:
         "--dof", type=int, default=2, help="degree of freedom 0..5 = x y z rx ry rz (default 2)"
     )
     p.add_argument("--damping", type=float, default=0.01, help="cable loss factor (0.01)")
+    _opt_out(p)
 
 
 # -- workspace --------------------------------------------------------------------------------
@@ -516,6 +630,7 @@ def _axis_range(
 def _cmd_workspace(
     robot: Robot, pose: Pose, args: argparse.Namespace
 ) -> tuple[dict[str, Any], str]:
+    out = _out_path(args)
     load: Any = None
     if args.load is not None:
         if len(args.load) not in (1, 6):
@@ -528,7 +643,7 @@ def _cmd_workspace(
     check_limit("--n", args.n, "--max-poses", max_poses)
     axes = {ax: _axis_range(ax, getattr(args, ax), None, max_poses) for ax in ("x", "y", "z")}
     with progress_bar("sweep", unit="chunk") as progress:
-        d, _ = workspace_data(
+        d, res = workspace_data(
             robot,
             pose,
             **axes,
@@ -538,15 +653,19 @@ def _cmd_workspace(
             progress=progress,
             max_poses=max_poses,
         )
+    if out is not None:
+        d["out"] = _write_out(res.to_xarray(), out, args)
     rows = [
-        [name, s["finite"], s["min"], s["median"], s["max"]] for name, s in d["summary"].items()
+        [name, sweep_units(name), s["finite"], s["min"], s["median"], s["max"]]
+        for name, s in d["summary"].items()
     ]
     counts = ", ".join(f"{k}: {v}" for k, v in d["status_counts"].items())
+    head = ["quantity", "unit", "finite", "min", "median", "max"]
     text = (
         f"{robot.name}: workspace sweep of {d['n_poses']} poses (grid {d['grid_shape']}), "
-        f"status {counts}\n" + _table(["quantity", "finite", "min", "median", "max"], rows, ".5g")
+        f"status {counts}\n" + _table(head, rows, ".5g")
     )
-    return d, text
+    return d, _wrote(text, d)
 
 
 def _opts_workspace(p: argparse.ArgumentParser) -> None:
@@ -578,6 +697,7 @@ def _opts_workspace(p: argparse.ArgumentParser) -> None:
         help="load of the pose error: added mass [kg] or a wrench (6 numbers) "
         "(default: the sweep's, 10 %% of the platform mass)",
     )
+    _opt_out(p)
 
 
 def _opt_max_poses(p: argparse.ArgumentParser, what: str) -> None:
@@ -592,6 +712,14 @@ def _opt_max_poses(p: argparse.ArgumentParser, what: str) -> None:
 
 
 # -- report -----------------------------------------------------------------------------------
+
+
+def _robot_text(path: str) -> str | None:
+    """The robot file's text, echoed in the report (None if it cannot be read again)."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
 
 
 def _cmd_report(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
@@ -618,6 +746,8 @@ def _cmd_report(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dic
             workspace_shape=shape,
             progress=progress,
             max_modes=args.max_modes,
+            command=["cdpr-fast", *getattr(args, "argv", ["report", args.robot])],
+            robot_toml=_robot_text(args.robot),
         )
     seconds = time.perf_counter() - t0
     files = report_files(index.parent)
@@ -656,6 +786,61 @@ def _opts_report(p: argparse.ArgumentParser) -> None:
     _opt_max_poses(p, "the workspace maps (NX x NY)")
 
 
+def _cmd_trajectory(
+    robot: Robot, pose: Pose, args: argparse.Namespace
+) -> tuple[dict[str, Any], str]:
+    """Inverse statics along the poses of a CSV path; the lengths to a CSV file (--out)."""
+    from .path import read_csv
+    from .statics import trajectory
+
+    poses, times = read_csv(args.path)
+    load = args.load[0] if args.load is not None and len(args.load) == 1 else args.load
+    tr = trajectory(robot, poses, times=times, load=load)
+    out = None
+    if args.out is not None:
+        out = tr.save(args.out, overwrite=args.overwrite)
+    ok = tr.success
+    diff_mm = 1e3 * tr.length_difference[ok]
+    data = {
+        "robot": robot.name,
+        "poses": int(poses.shape[0]),
+        "solved": int(ok.sum()),
+        "status": tr.status.tolist(),
+        "messages": tr.messages,
+        "unstrained_lengths": tr.unstrained_lengths.tolist(),
+        "length_difference": tr.length_difference.tolist(),
+        "out": None if out is None else str(out),
+    }
+    lines = [f"{robot.name}: {int(ok.sum())} of {poses.shape[0]} poses solved"]
+    if ok.any():
+        lines.append(
+            f"sag compensation L0 - L0_spring [mm]: min {np.min(diff_mm):.3f}, "
+            f"max {np.max(diff_mm):.3f}"
+        )
+    first_bad = np.flatnonzero(~ok)
+    if first_bad.size:
+        k = int(first_bad[0])
+        lines.append(f"first failed pose {k} {np.round(poses[k], 4).tolist()}: {tr.messages[k]}")
+    if out is not None:
+        lines.append(f"wrote {out}")
+    return data, "\n".join(lines)
+
+
+def _opts_trajectory(p: argparse.ArgumentParser) -> None:
+    p.add_argument("path", type=Path, help="CSV path: columns x,y,z[,rx,ry,rz][,t] (m, rad, s)")
+    p.add_argument(
+        "--out", type=Path, help="write the lengths and tensions per pose (.csv, units in header)"
+    )
+    p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
+    p.add_argument(
+        "--load",
+        type=float,
+        nargs="+",
+        metavar="V",
+        help="a load change (kg, or 6 wrench values) for the pose error at every pose",
+    )
+
+
 # -- the parser -------------------------------------------------------------------------------
 
 Command = Callable[[Robot, Pose, argparse.Namespace], tuple[dict[str, Any], str]]
@@ -667,13 +852,17 @@ COMMANDS: dict[str, tuple[str, Command]] = {
     "frf": ("receptance H_jj of the DSM model: its peaks, tied to natural frequencies", _cmd_frf),
     "workspace": ("sweep a grid of poses and summarise the maps", _cmd_workspace),
     "report": ("write a self-contained HTML report with figures", _cmd_report),
+    "trajectory": ("sag-compensated cable lengths along a path of poses (CSV)", _cmd_trajectory),
 }
 
 OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
+    "statics": _opt_out,
+    "stiffness": _opt_out,
     "modes": _opts_modes,
     "frf": _opts_frf,
     "workspace": _opts_workspace,
     "report": _opts_report,
+    "trajectory": _opts_trajectory,
 }
 """Extra options of each subcommand (on top of ``robot``, ``--pose`` and ``--json``)."""
 
@@ -753,6 +942,7 @@ def _stdout_to_devnull() -> None:
 def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)  # echoed by the report
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")

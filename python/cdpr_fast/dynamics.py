@@ -23,9 +23,11 @@ assurance criterion.
 
 from __future__ import annotations
 
+import os
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
@@ -241,12 +243,99 @@ class FrequencyResponse:
         ``−ω² H`` [m/s²/N, ...].
     damping : float
         The cables' loss factor used.
+    robot : Robot or None
+        The robot (its TOML text goes into :meth:`to_xarray`).
     """
 
     frequencies: FloatArray
     receptance: NDArray[np.complex128]
     accelerance: NDArray[np.complex128]
     damping: float
+    robot: Robot | None = field(default=None, repr=False, compare=False)
+
+    def to_xarray(self) -> Any:
+        """The response as an ``xarray.Dataset`` (needs the optional xarray; docs/results.md).
+
+        Returns
+        -------
+        xarray.Dataset
+            ``receptance`` and ``accelerance`` (complex; ``frequency``, ``component``: the
+            response, ``component_j``: the wrench) and ``damping``, each with ``units`` and
+            ``long_name``; coordinate ``frequency`` [Hz]; the robot's TOML text (when known)
+            and the package version as attributes.
+        """
+        from .datasets import frequency_response_dataset
+
+        return frequency_response_dataset(self)
+
+    def save(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+        """Write :meth:`to_xarray` to a ``.nc``, ``.csv`` or ``.json`` file (docs/results.md).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file; its extension picks the format (CSV: one row per frequency, the real
+            and imaginary part of each entry in two columns).
+        overwrite : bool, optional
+            Replace an existing file (default: refuse it).
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``, written whole or not at all.
+
+        Raises
+        ------
+        InvalidInputError
+            Another extension, a missing directory, an existing file without ``overwrite``,
+            or a failed write (``field`` ``"path"``).
+        """
+        from .datasets import write
+
+        return write(self.to_xarray(), path, overwrite=overwrite)
+
+    @classmethod
+    def from_xarray(cls, dataset: Any) -> FrequencyResponse:
+        """The response held by a dataset of :meth:`to_xarray`.
+
+        Parameters
+        ----------
+        dataset : xarray.Dataset
+
+        Returns
+        -------
+        FrequencyResponse
+
+        Raises
+        ------
+        InvalidInputError
+            Not the dataset of a FrequencyResponse (``field`` ``"dataset"``).
+        """
+        from .datasets import frequency_response_fields
+
+        return cls(**frequency_response_fields(dataset))
+
+    @classmethod
+    def load_file(cls, path: str | os.PathLike[str]) -> FrequencyResponse:
+        """Read a response written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            A ``.nc``, ``.csv`` or ``.json`` file.
+
+        Returns
+        -------
+        FrequencyResponse
+
+        Raises
+        ------
+        InvalidInputError
+            A missing or unreadable file, or not a FrequencyResponse (``field`` ``"path"``).
+        """
+        from .datasets import frequency_response_fields, read
+
+        return cls(**frequency_response_fields(read(path), str(os.fspath(path))))
 
     def _entry(self, dof: int, force_dof: int | None) -> NDArray[np.complex128]:
         ndof = self.receptance.shape[1]
@@ -342,6 +431,7 @@ def frequency_response(
         receptance=h,
         accelerance=-(w**2)[:, None, None] * h,
         damping=eta,
+        robot=robot,
     )
 
 
@@ -602,6 +692,8 @@ class Modes:
     ill_conditioned : numpy.ndarray of bool, shape (k,)
         Modes whose shape and label are ill-conditioned (next to a cable's clamped frequency,
         docs/dynamics.md#mode-shapes-and-labels); a ``ModelValidityWarning`` names them.
+    robot : Robot or None
+        The robot (its cable names and TOML text go into :meth:`to_xarray`).
     """
 
     frequencies: FloatArray
@@ -624,6 +716,7 @@ class Modes:
     platform_threshold: float | None = None
     cable_band: float | None = None
     ill_conditioned: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, bool))
+    robot: Robot | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         k = int(np.asarray(self.frequencies).size)
@@ -707,6 +800,94 @@ class Modes:
             Fraction of the platform mass (x, y, z) and inertia (rx, ry, rz) captured.
         """
         return np.asarray(self.effective_mass_sum(fmax) / np.diag(self.mass_matrix))
+
+    def to_xarray(self) -> Any:
+        """The modes as an ``xarray.Dataset`` (needs the optional xarray; docs/results.md).
+
+        Returns
+        -------
+        xarray.Dataset
+            One variable per field, each with ``units`` and ``long_name``; dimensions
+            ``mode`` (coordinate 1..k, the position in this list), ``cable``, ``component``,
+            ``component_j``, ``axis`` and, for a platform-mode selection, ``nearby`` (the
+            nearby cable modes flattened: ``nearby_mode``, ``nearby_number``,
+            ``nearby_frequency``, ``nearby_platform_share``); None values as -1
+            (``counts_at_fmax``) or NaN (``platform_threshold``, ``cable_band``); the robot's
+            TOML text (when known) and the package version as attributes.
+        """
+        from .datasets import modes_dataset
+
+        return modes_dataset(self)
+
+    def save(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+        """Write :meth:`to_xarray` to a ``.nc``, ``.csv`` or ``.json`` file (docs/results.md).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file; its extension picks the format (CSV: one row per mode).
+        overwrite : bool, optional
+            Replace an existing file (default: refuse it).
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``, written whole or not at all.
+
+        Raises
+        ------
+        InvalidInputError
+            Another extension, a missing directory, an existing file without ``overwrite``,
+            or a failed write (``field`` ``"path"``).
+        """
+        from .datasets import write
+
+        return write(self.to_xarray(), path, overwrite=overwrite)
+
+    @classmethod
+    def from_xarray(cls, dataset: Any) -> Modes:
+        """The modes held by a dataset of :meth:`to_xarray`.
+
+        Parameters
+        ----------
+        dataset : xarray.Dataset
+
+        Returns
+        -------
+        Modes
+            Plain data, as computed: :func:`match_modes`, :func:`mac_matrix`,
+            :func:`frf_peaks` and the effective-mass methods work on it.
+
+        Raises
+        ------
+        InvalidInputError
+            Not the dataset of a Modes (``field`` ``"dataset"``).
+        """
+        from .datasets import modes_fields
+
+        return cls(**modes_fields(dataset))
+
+    @classmethod
+    def load_file(cls, path: str | os.PathLike[str]) -> Modes:
+        """Read modes written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            A ``.nc``, ``.csv`` or ``.json`` file.
+
+        Returns
+        -------
+        Modes
+
+        Raises
+        ------
+        InvalidInputError
+            A missing or unreadable file, or not a Modes (``field`` ``"path"``).
+        """
+        from .datasets import modes_fields, read
+
+        return cls(**modes_fields(read(path), str(os.fspath(path))))
 
 
 def _lever_matrices(robot: Robot, statics: StaticsResult) -> FloatArray:
@@ -838,6 +1019,7 @@ def _eig_modes(
         method=method,
         mode_numbers=np.arange(1, f.size + 1, dtype=np.int64),
         search_top=float(f[-1]) if f.size else float("nan"),
+        robot=robot,
         **_modal_fields(shapes, np.ones(f.size), mass, np.asarray(statics.pose.matrix)),
     )
 
@@ -1059,6 +1241,7 @@ def natural_frequencies(
             n_top,
             mass_matrix=mass_matrix(robot, statics),
             residual_share=1.0,
+            robot=robot,
         )
     # Global grid, then vectorised bisection of every mode's bracket.
     grid = np.linspace(0.0, w_top, max(64, 8 * n) + 1)
@@ -1138,6 +1321,7 @@ def _shapes(
         mode_numbers=np.arange(1, n + 1, dtype=np.int64),
         search_top=float(f.max()) if n else float("nan"),
         ill_conditioned=ill,
+        robot=robot,
         **_modal_fields(shapes, platform_share, mass, np.asarray(statics.pose.matrix)),
     )
 

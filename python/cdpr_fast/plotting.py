@@ -30,6 +30,8 @@ if TYPE_CHECKING:
 __all__ = [
     "MODE_SCALE_FRACTION",
     "QUANTITY_UNITS",
+    "SAG_SCALE_FRACTION",
+    "TENSION_LOG_RATIO",
     "plot_frequencies",
     "plot_frf",
     "plot_mode",
@@ -37,6 +39,7 @@ __all__ = [
     "plot_robot",
     "plot_tensions",
     "plot_workspace_slice",
+    "visible_sag_scale",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -108,6 +111,92 @@ def _platform_edges(points: FloatArray) -> list[tuple[int, int]]:
     return [(int(order[i]), int(order[(i + 1) % k])) for i in range(k)]
 
 
+SAG_SCALE_FRACTION = 0.05
+"""Sag exaggeration of :func:`visible_sag_scale` (and of ``plot_robot(..., sag_scale="auto")``):
+the largest sag is drawn as at least this fraction of the robot's size."""
+
+
+def _chord_offsets(profiles: FloatArray) -> FloatArray:
+    """Offset of each profile point from its cable's chord (first to last point), (m, n, 3)."""
+    a = profiles[:, :1, :]
+    d = profiles - a
+    chord = profiles[:, -1:, :] - a
+    length = np.linalg.norm(chord, axis=-1, keepdims=True)
+    e = np.divide(chord, length, out=np.zeros_like(chord), where=length > 0)
+    return np.asarray(d - np.sum(d * e, axis=-1, keepdims=True) * e)
+
+
+def _robot_size(robot: Robot, statics: StaticsResult) -> float:
+    """Largest side of the bounding box of the exit points and the attachments [m]."""
+    pts = np.concatenate([robot.exit_points, statics.pose.transform(robot.attachments)])
+    return float((pts.max(axis=0) - pts.min(axis=0)).max())
+
+
+def _nice_floor(x: float) -> float:
+    """``x`` rounded down to 1, 2 or 5 times a power of ten."""
+    k = np.floor(np.log10(x))
+    for m in (5.0, 2.0, 1.0):
+        if m * 10**k <= x:
+            return float(m * 10**k)
+    return float(10**k)
+
+
+def visible_sag_scale(
+    robot: Robot, statics: StaticsResult, fraction: float = SAG_SCALE_FRACTION, *, n: int = 101
+) -> float:
+    """The sag exaggeration that makes the largest cable sag visible in :func:`plot_robot`.
+
+    Parameters
+    ----------
+    robot : Robot
+    statics : StaticsResult
+        A ``"catenary"`` solution of ``robot`` (a straight-cable result has no sag: 1).
+    fraction : float, optional
+        The largest sag is drawn as at least this fraction of the robot's size (the largest
+        side of the bounding box of its exit points and attachments).
+    n : int, optional
+        Points per cable profile.
+
+    Returns
+    -------
+    float
+        A factor >= 1 rounded down to 1, 2 or 5 times a power of ten (1 when the largest sag
+        is already that visible).
+    """
+    from .analysis import cable_profiles
+
+    fraction = float(fraction)
+    if not (np.isfinite(fraction) and fraction > 0):
+        raise _invalid("fraction", f"expected a finite fraction > 0, got {fraction!r}")
+    if statics.model != "catenary":
+        return 1.0
+    sag = float(np.linalg.norm(_chord_offsets(cable_profiles(robot, statics, n)), axis=-1).max())
+    target = fraction * _robot_size(robot, statics)
+    if not (sag > 0 and np.isfinite(sag)) or sag >= target:
+        return 1.0
+    return max(1.0, _nice_floor(target / sag))
+
+
+def _footprint(points: FloatArray) -> FloatArray:
+    """Convex hull of the points projected on the (x, y) plane, as a closed polygon (k+1, 2)."""
+    xy = np.asarray(points, dtype=float)[:, :2]
+    xy = np.unique(xy, axis=0)
+    if xy.shape[0] >= 3:
+        centred = xy - xy.mean(axis=0)
+        sv = np.linalg.svd(centred, compute_uv=False)
+        if sv[1] > 1e-9 * max(float(sv[0]), 1e-300):
+            from scipy.spatial import ConvexHull
+
+            ring = xy[ConvexHull(xy).vertices]
+            return np.concatenate([ring, ring[:1]])
+    if xy.shape[0] >= 2:  # collinear: the segment between the extremes
+        d = xy - xy.mean(axis=0)
+        axis = np.linalg.svd(d)[2][0]
+        t = d @ axis
+        return np.stack([xy[np.argmin(t)], xy[np.argmax(t)]])
+    return xy
+
+
 def plot_robot(
     robot: Robot,
     statics: StaticsResult,
@@ -116,8 +205,10 @@ def plot_robot(
     n: int = 51,
     chords: bool = True,
     annotate: bool = False,
+    sag_scale: float | Literal["auto"] = 1.0,
+    floor: float | None = None,
 ) -> Axes:
-    """Draw the robot in 3D: exit points, platform, sagging cable profiles and straight chords.
+    """Draw the robot in 3D: exit points, frame footprint, platform, cable profiles and chords.
 
     Parameters
     ----------
@@ -134,16 +225,25 @@ def plot_robot(
         Also draw the straight chords A–B dashed (the straight-cable model).
     annotate : bool, optional
         Write the cable names next to the exit points.
+    sag_scale : float or "auto", optional
+        Exaggeration of the sag: each profile point's distance from its chord is multiplied by
+        this factor (the ends stay at A and B; 1 draws the true profile). ``"auto"``:
+        :func:`visible_sag_scale`. A factor other than 1 is stated in the title.
+    floor : float, optional
+        Height of the floor [m], where the frame's footprint (the convex hull of the exit
+        points projected on it) is drawn dashed; default 0, or the lowest point drawn when
+        that is lower.
 
     Returns
     -------
     mpl_toolkits.mplot3d.Axes3D
-        Axes in m (world frame, z up).
+        Axes in m (world frame, z up), equal aspect (the box's sides in proportion to the
+        data's ranges). The legend stands beside the axes.
 
     Raises
     ------
     InvalidInputError
-        ``ax`` is not a 3D Axes, or ``n < 2``.
+        ``ax`` is not a 3D Axes, ``n < 2``, or a bad ``sag_scale`` or ``floor``.
     """
     from .analysis import cable_profiles
     from .statics import StaticsResult
@@ -154,20 +254,37 @@ def plot_robot(
         ax = _new_axes("3d")
     elif getattr(ax, "name", "") != "3d":
         raise _invalid("ax", "plot_robot needs 3D axes (add_subplot(projection='3d'))")
+    if isinstance(sag_scale, str) and sag_scale == "auto":
+        scale = visible_sag_scale(robot, statics)
+    else:
+        try:
+            scale = float(sag_scale)
+        except (TypeError, ValueError):
+            scale = float("nan")
+        if not (np.isfinite(scale) and scale > 0) or isinstance(sag_scale, (bool, np.bool_)):
+            raise _invalid(
+                "sag_scale", f"expected a finite factor > 0 or 'auto', got {sag_scale!r}"
+            )
     ax3: Any = ax  # mpl_toolkits.mplot3d.Axes3D (its 3D methods are untyped)
     a = robot.exit_points
     b = statics.pose.transform(robot.attachments)
-    if statics.model == "catenary":
+    catenary = statics.model == "catenary"
+    if catenary:
         prof = cable_profiles(robot, statics, n)
+        if scale != 1.0:
+            prof = prof + (scale - 1.0) * _chord_offsets(prof)
     else:
         if not isinstance(n, (int, np.integer)) or n < 2:
             raise _invalid("n", f"expected an integer >= 2, got {n!r}")
         s = np.linspace(0.0, 1.0, int(n))
         prof = a[:, None, :] + s[None, :, None] * (b - a)[:, None, :]
     for i in range(robot.m):
-        label_c = "cable (catenary)" if statics.model == "catenary" else "cable (straight)"
+        if catenary:
+            label_c = "cable (catenary)" if scale == 1.0 else f"cable (catenary, sag × {scale:g})"
+        else:
+            label_c = "cable (straight)"
         ax3.plot(*prof[i].T, color=CABLE_COLOR, lw=1.2, label=label_c if i == 0 else None)
-        if chords and statics.model == "catenary":
+        if chords and catenary:
             ax3.plot(
                 *np.stack([a[i], b[i]]).T,
                 color="0.45",
@@ -175,7 +292,29 @@ def plot_robot(
                 ls="--",
                 label="chord" if i == 0 else None,
             )
-    ax3.scatter(*a.T, color="k", marker="^", s=18, label="exit points A")
+    pts = np.concatenate([a, b, prof.reshape(-1, 3)])
+    pts = pts[np.isfinite(pts).all(axis=1)]
+    if floor is None:
+        z_floor = min(0.0, float(pts[:, 2].min()))
+    else:
+        z_floor = float(np.asarray(floor, dtype=float))
+        if not np.isfinite(z_floor):
+            raise _invalid("floor", f"expected a finite height [m], got {floor!r}")
+    ring = _footprint(a)
+    if ring.shape[0] >= 2:
+        ax3.plot(
+            ring[:, 0],
+            ring[:, 1],
+            np.full(ring.shape[0], z_floor),
+            color="0.1",
+            lw=1.0,
+            ls=(0, (7, 4)),
+            gid="footprint",
+            label="frame footprint (floor)",
+        )
+    for p in a:  # where each exit point stands above the floor
+        ax3.plot([p[0], p[0]], [p[1], p[1]], [z_floor, p[2]], color="0.75", lw=0.6, ls=":")
+    ax3.scatter(*a.T, color="k", marker="^", s=18, depthshade=False, label="exit points A")
     if annotate:
         for name, p in zip(robot.cable_names, a, strict=True):
             ax3.text(*p, f" {name}", fontsize=7)
@@ -187,19 +326,23 @@ def plot_robot(
         ax3.scatter(*b.T, color=PLATFORM_COLOR, s=10, label="platform attachments B")
         com = statics.pose.transform(robot.platform.center_of_mass)
         ax3.scatter(*com, color=PLATFORM_COLOR, marker="x", s=30, label="centre of mass")
-    pts = np.concatenate([a, b, prof.reshape(-1, 3)])
-    pts = pts[np.isfinite(pts).all(axis=1)]
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    span = np.maximum(hi - lo, 1e-3 * max(float((hi - lo).max()), 1e-9))
+    box = np.concatenate([pts, [[pts[0, 0], pts[0, 1], z_floor]]])
+    lo, hi = box.min(axis=0), box.max(axis=0)
+    size = max(float((hi - lo).max()), 1e-9)
+    pad = 0.02 * size  # markers at the box's corners stay inside it
+    lo, hi = lo - pad, hi + pad
     ax3.set_xlim(lo[0], hi[0])
     ax3.set_ylim(lo[1], hi[1])
     ax3.set_zlim(lo[2], hi[2])
-    ax3.set_box_aspect(tuple(span))
+    ax3.set_box_aspect(tuple(hi - lo))
     ax3.set_xlabel("x [m]")
     ax3.set_ylabel("y [m]")
     ax3.set_zlabel("z [m]")
-    ax3.set_title(f"{robot.name} at {np.round(statics.pose.as_array(), 3).tolist()}")
-    ax3.legend(fontsize=7, loc="upper left")
+    title = f"{robot.name} at {np.round(statics.pose.as_array(), 3).tolist()}"
+    if catenary and scale != 1.0:
+        title += f"\nsag drawn × {scale:g} (distance from the chord)"
+    ax3.set_title(title, fontsize=10)
+    ax3.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     return ax
 
 
@@ -315,7 +458,7 @@ def plot_frequencies(
     Returns
     -------
     matplotlib.axes.Axes
-        x: method; y: frequency [Hz].
+        x: method; y: frequency [Hz]. The legend stands above the axes, off the data.
     """
     items = list(modes.items()) if isinstance(modes, Mapping) else [(m.method, m) for m in modes]
     if not items:
@@ -346,7 +489,11 @@ def plot_frequencies(
             Line2D([], [], color=CABLE_COLOR, lw=0.9, label="cable mode"),
         ],
         fontsize=8,
-        loc="upper left",
+        loc="lower center",
+        bbox_to_anchor=(0.5, 1.01),
+        ncol=2,
+        borderaxespad=0.0,
+        frameon=False,
     )
     ax.set_xticks(range(len(items)))
     ax.set_xticklabels([label for label, _ in items])
@@ -507,7 +654,18 @@ def plot_frf(
     return mag_ax
 
 
-def plot_tensions(robot: Robot, statics: StaticsResult, ax: Axes | None = None) -> Axes:
+TENSION_LOG_RATIO = 10.0
+"""``plot_tensions(..., scale="auto")`` draws a log axis when the largest value shown (a
+tension or a finite bound) is more than this many times the smallest tension."""
+
+
+def plot_tensions(
+    robot: Robot,
+    statics: StaticsResult,
+    ax: Axes | None = None,
+    *,
+    scale: Literal["auto", "linear", "log"] = "auto",
+) -> Axes:
     """Each cable's tension at both ends against its bounds, as grouped bars.
 
     Parameters
@@ -516,6 +674,10 @@ def plot_tensions(robot: Robot, statics: StaticsResult, ax: Axes | None = None) 
     statics : StaticsResult
         Inverse statics of ``robot`` (:func:`cdpr_fast.statics.inverse_statics`).
     ax : matplotlib.axes.Axes, optional
+    scale : {"auto", "linear", "log"}, optional
+        The tension axis. ``"auto"``: logarithmic when the bounds and tensions span more than
+        :data:`TENSION_LOG_RATIO` (a ``τ_max`` far above the tensions would flatten the bars),
+        else linear from 0.
 
     Returns
     -------
@@ -530,8 +692,10 @@ def plot_tensions(robot: Robot, statics: StaticsResult, ax: Axes | None = None) 
     Raises
     ------
     InvalidInputError
-        ``statics`` is not a statics result of ``robot``'s cables.
+        ``statics`` is not a statics result of ``robot``'s cables, or a bad ``scale``.
     """
+    if scale not in ("auto", "linear", "log"):
+        raise _invalid("scale", f"expected 'auto', 'linear' or 'log', got {scale!r}")
     from .statics import StaticsResult
 
     if not isinstance(statics, StaticsResult):
@@ -553,15 +717,26 @@ def plot_tensions(robot: Robot, statics: StaticsResult, ax: Axes | None = None) 
     if finite.any():
         ax.hlines(hi[finite], x[finite] - 0.48, x[finite] + 0.48, colors="k", lw=1.6, label="τ_max")
     values = np.concatenate([tb, ta, lo, hi[finite]])
-    values = values[np.isfinite(values)]
+    values = values[np.isfinite(values) & (values > 0)]
     top = float(values.max()) if values.size else 1.0
-    ax.set_ylim(0.0, 1.06 * top if top > 0 else 1.0)
+    low = float(values.min()) if values.size else 1.0
+    tensions = np.concatenate([tb, ta])
+    tensions = tensions[np.isfinite(tensions) & (tensions > 0)]
+    smallest = float(tensions.min()) if tensions.size else low
+    log = scale == "log" or (scale == "auto" and top > TENSION_LOG_RATIO * smallest)
+    if log and values.size:
+        ax.set_yscale("log")
+        ax.set_ylim(0.5 * low, 1.6 * top)
+        ax.grid(True, axis="y", which="minor", alpha=0.12)
+    else:
+        ax.set_ylim(0.0, 1.06 * top if top > 0 else 1.0)
     ax.set_xticks(x)
     ax.set_xticklabels(list(robot.cable_names))
     ax.set_xlim(-0.6, robot.m - 0.4)
     ax.set_xlabel("cable")
     ax.set_ylabel("tension [N]")
     ax.grid(True, axis="y", alpha=0.3)
+    ax.set_axisbelow(True)  # the grid behind the bars
     ax.legend(
         fontsize=8,
         loc="lower center",
@@ -717,6 +892,9 @@ def plot_workspace_slice(
     cmap: str = "viridis",
     vmin: float | None = None,
     vmax: float | None = None,
+    scale: float = 1.0,
+    unit: str | None = None,
+    colorbar: bool = True,
 ) -> Axes:
     """Heatmap of a swept quantity on a slice of a grid of poses, with a colorbar.
 
@@ -742,7 +920,16 @@ def plot_workspace_slice(
     cmap : str, optional
         matplotlib colormap.
     vmin, vmax : float, optional
-        Colour scale limits (default: the data's range).
+        Colour scale limits, in the unit shown (default: the data's range).
+    scale : float, optional
+        Factor applied to the values before drawing (e.g. ``1e3`` with ``unit="mm"`` for a
+        pose error in m).
+    unit : str, optional
+        Unit of the values drawn, for the colorbar (default: the quantity's unit in
+        :data:`QUANTITY_UNITS`).
+    colorbar : bool, optional
+        Draw the colorbar (False: the caller draws one, e.g. shared by several maps, from
+        ``ax.collections[0]``).
 
     Returns
     -------
@@ -753,7 +940,7 @@ def plot_workspace_slice(
     ------
     InvalidInputError
         Unknown quantity, bad axis or index, a non-scalar quantity without ``component``, or
-        poses that are not a lattice (two poses on one grid node).
+        poses that are not a lattice (two poses on one grid node), or a bad ``scale``.
     """
     if axis not in ("x", "y", "z"):
         raise _invalid("axis", f"expected 'x', 'y' or 'z', got {axis!r}")
@@ -773,6 +960,10 @@ def plot_workspace_slice(
         values = values.reshape(n, -1)[:, component]
     elif component is not None:
         raise _invalid("component", f"{quantity!r} has one value per pose")
+    factor = float(np.asarray(scale, dtype=float))
+    if not (np.isfinite(factor) and factor != 0):
+        raise _invalid("scale", f"expected a finite non-zero factor, got {scale!r}")
+    values = factor * values
     coords, idx = _lattice(poses)
     shape = tuple(c.size for c in coords)
     if np.unique(np.ravel_multi_index(idx.T, shape)).size != n:
@@ -797,9 +988,10 @@ def plot_workspace_slice(
         vmax=vmax,
         shading="flat",
     )
-    unit = QUANTITY_UNITS.get(quantity)
-    label = f"{quantity} [{unit}]" if unit else quantity
-    ax.figure.colorbar(mesh, ax=ax, label=label)
+    shown = QUANTITY_UNITS.get(quantity) if unit is None else unit
+    if colorbar:
+        label = f"{quantity} [{shown}]" if shown else quantity
+        ax.figure.colorbar(mesh, ax=ax, label=label)
     ax.set_xlabel(f"{'xyz'[h]} [m]")
     ax.set_ylabel(f"{'xyz'[v]} [m]")
     ax.set_aspect("equal")

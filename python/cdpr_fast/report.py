@@ -1,28 +1,34 @@
 """The HTML report of one robot: statics, stiffness, pose error, modes, FRF and workspace maps.
 
 :func:`write_report` (also ``cdpr-fast report ROBOT.toml --out DIR``) runs every analysis of the
-package at one pose and writes ``index.html`` with its figures as PNG files beside it and the
-numbers as ``report.json``. The page is self-contained: inline CSS, no scripts, no external links;
-it references only the files written next to it. No physics is computed here: the numbers come
-from :mod:`cdpr_fast.analysis` (one :class:`~cdpr_fast.analysis.PoseAnalysis`, so each inverse
-statics is solved once), this module renders them.
+package at one pose and writes ``report.html`` (:data:`PAGE`) and the numbers as ``report.json``.
+The page works when sent alone: inline CSS, its figures embedded as PNG ``data:`` URIs, no
+scripts, no external links (its one link, to ``report.json`` beside it, is not needed to read
+it). It echoes the command and the robot file that produced it and states the models'
+assumptions. No physics is computed here: the numbers come from :mod:`cdpr_fast.analysis` (one
+:class:`~cdpr_fast.analysis.PoseAnalysis`, so each inverse statics is solved once), this module
+renders them.
 
 A report is written whole or not at all. Its files are written into a temporary directory beside
 the target (same parent, same file system) and moved into place only once complete: a new target
 directory is the temporary one renamed; in an existing one, the files of the previous report
-(listed in the hidden manifest :data:`MANIFEST`, and any of :data:`REPORT_FILES`) are replaced
-or removed, ``index.html`` last, while other files are left alone. An error or ``Ctrl-C`` before
-that removes the temporary directory and leaves the target as it was; ``Ctrl-C`` during the
-move itself (milliseconds) is held until the move is done.
+(listed in the hidden manifest :data:`MANIFEST`, any of :data:`REPORT_FILES`, and the names an
+older version wrote: ``index.html`` and its PNG figures) are replaced or removed, the page last,
+while other files are left alone. An error or ``Ctrl-C`` before that removes the temporary
+directory and leaves the target as it was; ``Ctrl-C`` during the move itself (milliseconds) is
+held until the move is done.
 """
 
 from __future__ import annotations
 
+import base64
 import datetime as _dt
 import html
+import io
 import json
 import os
 import secrets
+import shlex
 import shutil
 import signal
 import threading
@@ -60,6 +66,7 @@ from .plotting import (
     plot_robot,
     plot_tensions,
     plot_workspace_slice,
+    visible_sag_scale,
 )
 from .pose import Pose
 from .robot import Robot
@@ -69,7 +76,15 @@ from .workspace import SweepResult
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["MANIFEST", "REPORT_FILES", "report_files", "write_report"]
+__all__ = [
+    "MANIFEST",
+    "OLDER_REPORT_FILES",
+    "PAGE",
+    "REPORT_FILES",
+    "SAG_FRACTION",
+    "report_files",
+    "write_report",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -78,9 +93,16 @@ DPI = 110
 MANIFEST = ".cdpr_fast_report.json"
 """Hidden file of a report directory listing the files of its last complete report."""
 
-REPORT_FILES = (
+PAGE = "report.html"
+"""The report's page: everything in one file (figures embedded), readable when sent alone."""
+
+REPORT_FILES = (PAGE, "report.json")
+"""Every file a report writes (besides :data:`MANIFEST`); a re-run replaces these and removes
+those of an earlier report (its manifest's, and :data:`OLDER_REPORT_FILES`), never other
+files."""
+
+OLDER_REPORT_FILES = (
     "index.html",
-    "report.json",
     "robot.png",
     "tensions.png",
     "pose_error.png",
@@ -90,8 +112,12 @@ REPORT_FILES = (
     "workspace_cable_modes.png",
     "workspace_pose_error.png",
 )
-"""Every file a report may write (besides :data:`MANIFEST`); a re-run replaces or removes these
-(and those its manifest lists), never other files."""
+"""The files of a report of an earlier version (the page ``index.html``, its figures as PNG files
+beside it): removed by a re-run into the same directory."""
+
+SAG_FRACTION = 0.05
+"""The report's robot view exaggerates the sag so that the largest one is drawn as at least this
+fraction of the robot's size (:func:`cdpr_fast.plotting.visible_sag_scale`)."""
 
 _REPORT_SUFFIXES = (".html", ".json", ".png")
 
@@ -112,6 +138,17 @@ img { max-width: 100%; border: 1px solid #eee; }
 figcaption { font-size: 85%; color: #555; }
 .note { background: #fff8e5; border-left: 4px solid #f0ad4e; padding: .4em .8em; margin: .5em 0; }
 code { background: #f4f4f4; padding: 0 .2em; }
+pre, code { font-family: ui-monospace, SFMono-Regular, Menlo, Consolas, "DejaVu Sans Mono",
+            monospace; }
+pre { background: #f6f8fa; border: 1px solid #e1e4e8; padding: .6em .8em; overflow-x: auto;
+      font-size: .85rem; line-height: 1.35; }
+pre code { background: none; padding: 0; }
+details { margin: .6em 0; }
+summary { cursor: pointer; }
+nav { font-size: 90%; margin: .8em 0; }
+nav a { margin-right: .9em; white-space: nowrap; }
+ul.assumptions li { margin: .25em 0; }
+p.ok { color: #2a6e2a; }
 footer { margin-top: 3em; font-size: 80%; color: #666; }
 """
 
@@ -158,27 +195,37 @@ def _table(
 
 
 class _Page:
-    """HTML sections and the figures saved beside the page."""
+    """HTML sections, their figures embedded, and the files written into ``out``."""
 
     def __init__(self, out: Path) -> None:
         self.out = out
         self.parts: list[str] = []
         self.files: list[str] = []
+        self.figures: list[str] = []
 
     def add(self, text: str) -> None:
         self.parts.append(text)
 
     def figure(self, fig: Figure, name: str, caption: str, *, wide: bool = False) -> str:
-        """Save ``fig`` as ``name`` beside the page; return its ``<figure>`` element.
+        """Render ``fig`` as an embedded PNG; return its ``<figure>`` element (``id`` ``name``).
 
         A ``wide`` figure takes a row of the page to itself.
         """
-        fig.savefig(self.out / name, dpi=DPI)
-        self.files.append(name)
+        buf = io.BytesIO()
+        fig.savefig(
+            buf,
+            format="png",
+            dpi=DPI,
+            bbox_inches="tight",  # nothing drawn outside the axes (a legend) is cut off
+            pad_inches=0.06,
+            metadata={"Software": None},
+        )
+        data = base64.b64encode(buf.getvalue()).decode("ascii")
+        self.figures.append(name)
         cls = ' class="wide"' if wide else ""
         return (
-            f'<figure{cls}><img src="{_e(name)}" alt="{_e(caption)}">'
-            f"<figcaption>{_e(caption)}</figcaption></figure>"
+            f'<figure id="{_e(name)}"{cls}><img src="data:image/png;base64,{data}" '
+            f'alt="{_e(caption)}"><figcaption>{_e(caption)}</figcaption></figure>'
         )
 
 
@@ -313,8 +360,8 @@ def report_files(out_dir: str | Path) -> list[str]:
     Returns
     -------
     list of str
-        Sorted file names (``index.html``, ``report.json`` and the figures), without the
-        manifest itself; empty when ``out_dir`` holds no report.
+        Sorted file names (``report.html`` and ``report.json``), without the manifest itself;
+        empty when ``out_dir`` holds no report.
     """
     d = Path(out_dir)
     return sorted(n for n in _listed_files(d) if (d / n).is_file())
@@ -323,10 +370,10 @@ def report_files(out_dir: str | Path) -> list[str]:
 def _previous_files(directory: Path) -> set[str]:
     """Files of an earlier report in ``directory``.
 
-    Those its manifest lists, and any of :data:`REPORT_FILES` (a report written before
-    manifests existed).
+    Those its manifest lists, and any of :data:`REPORT_FILES` and :data:`OLDER_REPORT_FILES`
+    (a report written before manifests existed, or before the figures were embedded).
     """
-    names = set(_listed_files(directory)) | set(REPORT_FILES)
+    names = set(_listed_files(directory)) | set(REPORT_FILES) | set(OLDER_REPORT_FILES)
     return {n for n in names if (directory / n).is_file() or (directory / n).is_symlink()}
 
 
@@ -454,19 +501,51 @@ class _Staging:
             if dest.is_dir() and not dest.is_symlink():
                 raise _invalid("out_dir", f"{str(dest)!r} is a directory, not a report file")
         stale = _previous_files(target) - set(names)
-        index = target / "index.html"
-        # No moment with an old page beside new figures: the page goes first, comes back last.
-        if index.is_file() or index.is_symlink():
-            index.unlink()
+        page = target / PAGE
+        # No moment with an old page beside new numbers: the page goes first, comes back last.
+        if page.is_file() or page.is_symlink():
+            page.unlink()
         for name in files:
-            if name != "index.html":
+            if name != PAGE:
                 os.replace(tmp / name, target / name)
         for name in sorted(stale):
             (target / name).unlink(missing_ok=True)
         os.replace(tmp / MANIFEST, target / MANIFEST)
-        if "index.html" in files:
-            os.replace(tmp / "index.html", index)
+        if PAGE in files:
+            os.replace(tmp / PAGE, page)
         tmp.rmdir()
+
+
+def _check_command(command: object) -> str | None:
+    """``command`` as one line of text: a str as is, a sequence of str shell-quoted."""
+    if command is None:
+        return None
+    if isinstance(command, str):
+        return command
+    if isinstance(command, Sequence) and all(isinstance(c, str) for c in command):
+        return shlex.join(command)
+    raise _invalid(
+        "command", f"expected a str, a sequence of str (an argv) or None, got {command!r}"
+    )
+
+
+def _literal(value: object) -> str:
+    """``value`` as it would be typed in a call (arrays as lists, callables by name)."""
+    if isinstance(value, Pose):
+        return repr(np.round(value.as_array(), 12).tolist())
+    if isinstance(value, np.ndarray):
+        return repr(value.tolist())
+    if isinstance(value, os.PathLike):
+        return repr(os.fspath(value))
+    if callable(value):
+        return f"<{getattr(value, '__name__', 'callable')}>"
+    return repr(value)
+
+
+def _api_command(robot: Robot, out_dir: object, arguments: dict[str, object]) -> str:
+    """The ``write_report(...)`` call that wrote the report, with its arguments."""
+    args = ", ".join(f"{k}={_literal(v)}" for k, v in arguments.items())
+    return f"write_report(<Robot {robot.name!r}>, {_literal(out_dir)}, {args})"
 
 
 def write_report(
@@ -479,24 +558,30 @@ def write_report(
     workspace_shape: tuple[int, int] | None = (9, 9),
     progress: ProgressCallback | None = None,
     max_modes: int = MAX_MODES,
+    command: str | Sequence[str] | None = None,
+    robot_toml: str | None = None,
 ) -> Path:
     """Run the analyses of ``robot`` at ``pose`` and write an HTML report into ``out_dir``.
 
-    The report holds: the robot with its sagging cable profiles; the statics of both models
-    (tensions at the platform and exit points, unstrained lengths and their difference, sag);
-    the eigenvalues of the Cartesian stiffness of the three models; the pose error against the
-    added load (catenary and spring forward models, each with the lengths commanded by
-    either model); the natural frequencies by the spring, spring-geometric, sag-static and DSM
-    methods with their cable/platform labels; the FRF ``|H_zz|`` of the DSM model; and maps of
-    the first natural frequency and of the pose error on a z-slice at the pose's height.
+    The report holds: the command and the robot file that produced it, the models' assumptions
+    and the warnings of the analyses; the robot with its sagging cable profiles (sag
+    exaggerated, factor stated); the statics of both models (tensions at the platform and exit
+    points against the bounds, unstrained lengths and their difference, sag); the eigenvalues
+    of the Cartesian stiffness of the three models; the pose error against the added load
+    (catenary and spring forward models, each with the lengths commanded by either model); the
+    natural frequencies by the spring, spring-geometric, sag-static and DSM methods with their
+    cable/platform labels; the FRF ``|H_zz|`` of the DSM model; and maps of the platform
+    frequency, the cable-mode interference and the pose error on a z-slice at the pose's
+    height.
 
     Parameters
     ----------
     robot : Robot
     out_dir : str or path
-        Directory to write into (created if needed). The report is written into a temporary
-        directory beside it and moved in only once complete: the files of an earlier report
-        there (:data:`REPORT_FILES`, and those its :data:`MANIFEST` lists) are replaced or
+        Directory to write into (created if needed): ``report.html``, ``report.json`` and a
+        hidden manifest. The report is written into a temporary directory beside it and moved
+        in only once complete: the files of an earlier report there (:data:`REPORT_FILES`,
+        :data:`OLDER_REPORT_FILES`, and those its :data:`MANIFEST` lists) are replaced or
         removed, other files are left alone. On an error or ``KeyboardInterrupt`` before that,
         ``out_dir`` is left as it was (or not created).
     pose : Pose or array_like, optional
@@ -514,18 +599,25 @@ def write_report(
         ``cdpr-fast report`` passes a progress bar.
     max_modes : int, optional
         Most DSM modes of one search (default :data:`cdpr_fast.dynamics.MAX_MODES`).
+    command : str or sequence of str, optional
+        The command that produced the report, echoed on the page (``cdpr-fast report`` passes
+        its argv; a sequence is shell-quoted). Default: this ``write_report(...)`` call with
+        its arguments.
+    robot_toml : str, optional
+        The text of the robot file, echoed on the page (``cdpr-fast report`` passes the file
+        it read). Default: ``robot.to_toml_string()``.
 
     Returns
     -------
     pathlib.Path
-        The written ``index.html``.
+        The written ``report.html``.
 
     Raises
     ------
     InvalidInputError
         Bad ``out_dir`` (not a path, or an existing file), pose, loads, ``n_modes``,
-        ``workspace_shape`` or ``progress``; or a directory in ``out_dir`` has the name of a
-        report file.
+        ``workspace_shape``, ``progress``, ``command`` or ``robot_toml``; or a directory in
+        ``out_dir`` has the name of a report file.
     InfeasiblePoseError, ConvergenceError
         The statics at ``pose`` cannot be solved (nothing is written then).
     """
@@ -533,6 +625,23 @@ def write_report(
     if not isinstance(robot, Robot):
         raise _invalid("robot", f"expected a Robot, got {type(robot).__name__}")
     out = _out_dir(out_dir)
+    call = _check_command(command)
+    if robot_toml is not None and not isinstance(robot_toml, str):
+        raise _invalid(
+            "robot_toml", f"expected the robot file's text (a str), got {type(robot_toml).__name__}"
+        )
+    if call is None:
+        arguments: dict[str, object] = {
+            "pose": pose,
+            "loads": loads,
+            "n_modes": n_modes,
+            "workspace_shape": workspace_shape,
+        }
+        if progress is not None:
+            arguments["progress"] = progress
+        if max_modes != MAX_MODES:
+            arguments["max_modes"] = max_modes
+        call = _api_command(robot, out_dir, arguments)
     if pose is None:
         if robot.home_pose is None:
             raise _invalid("pose", "required: the robot has no home_pose")
@@ -547,7 +656,12 @@ def write_report(
             raise _invalid("workspace_shape", f"expected two positive integers, got {shape!r}")
         ws_shape = (int(shape[0]), int(shape[1]))
     steps = _Steps(_callback(progress), workspace=ws_shape is not None)
-    data: dict[str, Any] = {"robot": robot.name, "pose": pose.as_array(), "version": __version__}
+    data: dict[str, Any] = {
+        "robot": robot.name,
+        "pose": pose.as_array(),
+        "version": __version__,
+        "command": call,
+    }
     notes: list[str] = []
 
     staging: _Staging | None = None
@@ -562,21 +676,31 @@ def write_report(
             page = _Page(staging.path)
             sd = an.statics_table()
             data["statics"] = sd
-            fig = _new_figure(7.5, 6.0)
-            plot_robot(robot, an.catenary, fig.add_subplot(projection="3d"))
+            sag_scale = visible_sag_scale(robot, an.catenary, SAG_FRACTION)
+            fig = _new_figure(8.0, 5.6)
+            plot_robot(robot, an.catenary, fig.add_subplot(projection="3d"), sag_scale=sag_scale)
+            sag_text = (
+                f", their sag (each point's distance from its chord) drawn {sag_scale:g} times "
+                "its true size so that it shows (the table below gives the true sag)"
+                if sag_scale != 1
+                else ", true to scale"
+            )
             fig_robot = page.figure(
                 fig,
-                "robot.png",
-                "Cables as elastic catenaries (solid) and straight chords (dashed).",
+                "robot",
+                "The robot at the pose, axes in m on equal scales. Solid red: the cables as "
+                f"elastic catenaries{sag_text}. Dashed grey: the straight chords. Black "
+                "triangles: the exit points A; dashed black: the frame's footprint on the "
+                "floor (the convex hull of the exit points). Blue: the platform.",
             )
             fig = _new_figure(max(6.0, 0.55 * robot.m + 2.5), 3.6)
             plot_tensions(robot, an.catenary, fig.add_subplot())
             fig_tensions = page.figure(
                 fig,
-                "tensions.png",
+                "tensions",
                 "Catenary tensions [N] of each cable at the platform (τ_B) and at the exit point "
                 "(τ_A), against the bounds: τ_min [N] (dashed) applies to τ_B, τ_max [N] (solid) "
-                "to τ_A.",
+                "to τ_A. A log axis when the bounds span more than a decade over the tensions.",
             )
             steps.step()
 
@@ -603,9 +727,11 @@ def write_report(
             plot_pose_error(results, fig.add_subplot(1, 2, 2), component="norm")
             fig_pe = page.figure(
                 fig,
-                "pose_error.png",
-                "Pose error against the added mass, unstrained lengths held: vertical component "
-                "(left) and norm (right). Solid: catenary forward model; dashed: spring.",
+                "pose_error",
+                "Pose error [mm] against the added mass [kg], unstrained lengths held: vertical "
+                "component (left) and norm (right). Solid: catenary forward model; dashed: "
+                "spring.",
+                wide=True,
             )
             steps.step()
 
@@ -666,9 +792,9 @@ def write_report(
             plot_frequencies(shown, fig.add_subplot(), fmax=f_hi)
             fig_freq = page.figure(
                 fig,
-                "frequencies.png",
-                "Natural frequencies by method; the DSM column holds every mode below "
-                f"{f_hi:.3g} Hz.",
+                "frequencies",
+                "Natural frequencies [Hz] by method: platform modes long blue bars, cable modes "
+                f"short red ones; the DSM column holds every mode below {f_hi:.3g} Hz.",
             )
             steps.step()
 
@@ -695,11 +821,13 @@ def write_report(
             )
             fig_frf = page.figure(
                 fig,
-                "frf.png",
+                "frf",
                 f"Receptance |H_zz| [m/N] of the DSM model (cable loss factor {frf.damping:g}) "
-                "and its phase [rad]; vertical lines: DSM natural frequencies, solid blue for "
-                "platform modes, thin dashed red for cable modes; markers: the peaks, tied to "
-                "a platform mode (blue circle) or a cable mode (red triangle).",
+                "and its phase [rad] against the frequency [Hz]; vertical lines: DSM natural "
+                "frequencies, solid blue for platform modes, thin dashed red for cable modes; "
+                "markers: the peaks, tied to a platform mode (blue circle) or a cable mode (red "
+                "triangle).",
+                wide=True,
             )
             steps.step()
 
@@ -723,13 +851,22 @@ def write_report(
             if text and text not in notes:
                 notes.append(text)
         data["warnings"] = notes
+        reach = _dsm_reach(f_hi, modes["dsm"], band, pairing)
+        data["assumptions"] = {
+            "axial_inertia": an.axial_reach(reach),
+            "largest_sag_ratio": float(np.max(an.sag / an.cable_parameters["chord"])),
+            "sag_drawn_scale": sag_scale,
+        }
         data["seconds"] = time.perf_counter() - t0
 
         # -- the page -----------------------------------------------------------------------------
         params, sag = an.cable_parameters, an.sag
         page.add(_header(robot, pose, __version__))
+        page.add(_input_section(robot, call, robot_toml))
+        page.add(_assumptions_section(data["assumptions"], float(frf.damping)))
+        page.add(_warnings_section(notes))
         page.add(
-            "<h2>Robot and cable profiles</h2>"
+            '<h2 id="robot-view">Robot and cable profiles</h2>'
             f'<div class="figs">{fig_robot}</div>'
             + _table(
                 [
@@ -752,42 +889,136 @@ def write_report(
                     for i, name in enumerate(robot.cable_names)
                 ],
             )
-            + "<p>Sag: largest distance of the catenary from its chord. λ²: Irvine's parameter "
-            "(sag dominates the axial compliance when it is large, λ² ≳ 1).</p>"
+            + "<p>Sag: largest distance of the catenary from its chord [mm]. λ²: Irvine's "
+            "parameter (sag dominates the axial compliance when it is large, λ² ≳ 1).</p>"
         )
         page.add(_statics_section(robot, sd, fig_tensions))
         page.add(_stiffness_section(robot, kd, trans))
         page.add(_pose_error_section(results, masses, fig_pe))
         page.add(_modes_section(modes, band, f_hi, int(n_modes), fig_freq, pairing))
         page.add(_frf_section(peaks, band, fig_frf, dof_z))
-        page.add(f"<h2>Workspace maps</h2>{ws_html}")
-        if notes:
-            page.add("<h2>Warnings</h2>" + "".join(f'<p class="note">{_e(n)}</p>' for n in notes))
+        page.add(f'<h2 id="workspace">Workspace maps</h2>{ws_html}')
         (page.out / "report.json").write_text(
             json.dumps(jsonable(data), indent=1), encoding="utf-8"
         )
         page.files.append("report.json")
         page.add(
-            f'<footer>Numbers: <a href="report.json">report.json</a>. Written by cdpr_fast '
-            f"{_e(__version__)} on {_e(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))} in "
-            f"{data['seconds']:.1f} s. Models: elastic catenary (Irvine 1981), cable dynamic "
-            "stiffness (Irvine &amp; Caughey 1974; Starossek 1991) and its robot assembly (Yuan, "
-            "Courteille &amp; Deblaise 2015), Wittrick–Williams mode count (1971).</footer>"
+            f'<footer>Numbers (SI units): <a href="report.json">report.json</a>, written beside '
+            f"this page. Written by cdpr_fast {_e(__version__)} on "
+            f"{_e(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))} in {data['seconds']:.1f} s. "
+            "Models: elastic catenary (Irvine 1981), cable dynamic stiffness (Irvine &amp; "
+            "Caughey 1974; Starossek 1991) and its robot assembly (Yuan, Courteille &amp; "
+            "Deblaise 2015), Wittrick–Williams mode count (1971).</footer>"
         )
-        (page.out / "index.html").write_text(
+        (page.out / PAGE).write_text(
             '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            '<meta name="viewport" content="width=device-width, initial-scale=1">'
             f"<title>{_e(robot.name)}: cdpr_fast report</title><style>{CSS}</style></head>"
             f"<body>{''.join(page.parts)}</body></html>\n",
             encoding="utf-8",
         )
-        page.files.append("index.html")
+        page.files.append(PAGE)
         staging.publish(page.files)
     except BaseException:  # also Ctrl-C: nothing half-written is left behind
         if staging is not None:
             staging.discard()
         raise
     steps.step()
-    return out / "index.html"
+    return out / PAGE
+
+
+def _dsm_reach(f_hi: float, listed: Modes, band: Modes, pairing: dict[str, Any] | None) -> float:
+    """The highest frequency [Hz] at which the report uses the DSM.
+
+    The top of the FRF band, the modes found and the tops of the mode searches (the
+    platform-mode search may go far above the modes it finds).
+    """
+    searches = [listed, band] + ([pairing["dsm"]] if pairing is not None else [])
+    found = [f_hi]
+    for md in searches:
+        found += [*np.asarray(md.frequencies, dtype=float), float(md.search_top)]
+    values = np.asarray(found, dtype=float)
+    values = values[np.isfinite(values)]
+    return float(values.max()) if values.size else float(f_hi)
+
+
+SECTIONS = (
+    ("input", "Input"),
+    ("assumptions", "Assumptions"),
+    ("warnings", "Warnings"),
+    ("robot-view", "Robot"),
+    ("statics", "Statics"),
+    ("stiffness", "Stiffness"),
+    ("pose-error", "Pose error"),
+    ("modes", "Natural frequencies"),
+    ("frf-section", "FRF"),
+    ("workspace", "Workspace maps"),
+)
+"""The page's sections (their ``id`` and title in the table of contents)."""
+
+
+def _input_section(robot: Robot, call: str, robot_toml: str | None) -> str:
+    if robot_toml is None:
+        text, what = robot.to_toml_string(), "as the package holds it (Robot.to_toml_string())"
+    else:
+        text, what = robot_toml, "as read"
+    n_lines = len(text.splitlines())
+    return (
+        '<h2 id="input">Input</h2>'
+        f"<p>Command:</p><pre><code>{_e(call)}</code></pre>"
+        f"<details><summary>Robot file of {_e(robot.name)} ({_e(what)}, TOML, {n_lines} "
+        f"lines)</summary><pre><code>{_e(text)}</code></pre></details>"
+    )
+
+
+def _assumptions_section(facts: dict[str, Any], damping: float) -> str:
+    ax = facts["axial_inertia"]
+    sag_ratio = 100 * facts["largest_sag_ratio"]
+    reach = (
+        f"The highest frequency at which the DSM is used here, {ax['frequency']:.4g} Hz (the "
+        "top of the FRF band, or the highest mode a mode search reached), is "
+        f"{100 * ax['fraction']:.3g} % of the lowest first axial frequency of the cables "
+        f"({ax['axial_frequency']:.4g} Hz, cable {ax['cable']}): an error of order (f/f_ax)² ≈ "
+        f"{100 * ax['error']:.2g} % there"
+        + (
+            f", above the {100 * ax['limit']:.3g} % where the package warns: the DSM's highest "
+            "modes are not reliable (see Warnings)."
+            if ax["fraction"] > ax["limit"]
+            else f" (the package warns above {100 * ax['limit']:.3g} %)."
+        )
+    )
+    items = [
+        "Fixed exit points: each cable leaves the frame at a fixed point A; pulley kinematics "
+        "(the exit point moving round its pulley, the cable wrapped on it) are not modelled.",
+        "Statics: each cable an elastic catenary (Irvine); the tension distribution minimises "
+        "Σ τ_B² within the bounds. Knee margin of the sag-aware inverse statics: a τ_min below "
+        "the lowest tension a catenary can have at B over its span is raised to 1.05 × that "
+        "tension, where the cable's force curve is regular (docs/statics.md of cdpr_fast).",
+        "Cable dynamics (DSM): the linear theory of a shallow-sag cable (Irvine–Caughey 1974), "
+        "small vibrations about a parabolic static profile; the largest sag/chord ratio here is "
+        f"{sag_ratio:.3g} % (the theory asks for a shallow profile, up to about 1:8).",
+        "No axial inertia in the DSM: the dynamic tension is uniform along each cable. " + reach,
+        "The static-stiffness models (spring, spring-geometric, sag-static) carry the platform "
+        "mass only: they have no cable modes. Natural frequencies are undamped; the FRF uses a "
+        f"cable loss factor of {damping:g}.",
+        "Units: SI (m, N, kg, s, rad); frequencies in Hz; stiffness in N/m, N/rad, N m/rad. The "
+        "tables and figures show sag, ΔL0 and pose errors in mm (stated in each header); "
+        "report.json holds every number in SI.",
+    ]
+    return (
+        '<h2 id="assumptions">Assumptions</h2><ul class="assumptions">'
+        + "".join(f"<li>{_e(t)}</li>" for t in items)
+        + "</ul>"
+    )
+
+
+def _warnings_section(notes: Sequence[str]) -> str:
+    if not notes:
+        return '<h2 id="warnings">Warnings</h2><p class="ok">No warnings.</p>'
+    return (
+        f'<h2 id="warnings">Warnings</h2><p>{len(notes)} warning(s) from the analyses:</p>'
+        + "".join(f'<p class="note">{_e(n)}</p>' for n in notes)
+    )
 
 
 def _header(robot: Robot, pose: Pose, version: str) -> str:
@@ -814,8 +1045,12 @@ def _header(robot: Robot, pose: Pose, version: str) -> str:
     return (
         f"<h1>{_e(robot.name)}: statics and dynamics with sagging cables</h1>"
         f"<table>{body}</table>"
-        "<p>SI units. Catenary: heavy elastic cables (Irvine's elastic catenary). Spring: the "
-        "classic straight massless elastic cables. Forces are the tensions of the cables.</p>"
+        "<p>Catenary: heavy elastic cables (Irvine's elastic catenary). Spring: the classic "
+        "straight massless elastic cables. Forces are the tensions of the cables. Units: see "
+        "Assumptions.</p>"
+        + "<nav>On this page: "
+        + "".join(f'<a href="#{k}">{_e(t)}</a>' for k, t in SECTIONS)
+        + "</nav>"
     )
 
 
@@ -837,7 +1072,7 @@ def _statics_section(robot: Robot, sd: dict[str, Any], fig_tensions: str = "") -
             ]
         )
     return (
-        "<h2>Statics: catenary vs spring</h2>"
+        '<h2 id="statics">Statics: catenary vs spring</h2>'
         + _table(
             [
                 "cable",
@@ -868,7 +1103,7 @@ def _stiffness_section(robot: Robot, kd: dict[str, Any], trans: dict[str, FloatA
     rows_t = [[f"λ{i + 1}", *(float(trans[m][i]) for m in models)] for i in range(3)]
     ratio = float(trans["spring"][0] / trans["catenary"][0])
     return (
-        "<h2>Cartesian stiffness</h2>"
+        '<h2 id="stiffness">Cartesian stiffness</h2>'
         "<p>Eigenvalues of the 6×6 restoring stiffness (mixed units: N/m, N/rad, N m/rad).</p>"
         + _table(["", "catenary", "spring", "spring-geometric"], rows, ".4e")
         + "<p>Eigenvalues of its translational block [N/m].</p>"
@@ -885,7 +1120,7 @@ def _pose_error_section(
     for k, m in enumerate(masses):
         rows.append([f"{m:.4g}", *(float(1e3 * r.position_error[k, 2]) for r in results.values())])
     return (
-        "<h2>Pose error under load</h2>"
+        '<h2 id="pose-error">Pose error under load</h2>'
         "<p>Unstrained lengths commanded for the pose at the platform weight by either model, "
         "then held while a mass is added at the centre of mass; each forward model finds the "
         "new equilibrium. A failed load case is shown as –.</p>"
@@ -980,7 +1215,7 @@ def _modes_section(
     pairing: dict[str, Any] | None = None,
 ) -> str:
     intro = (
-        "<h2>Natural frequencies</h2>"
+        '<h2 id="modes">Natural frequencies</h2>'
         "<p>spring, spring-geometric, sag-static: the platform mass on the static stiffness of "
         "that model (no cable modes). DSM: the robot dynamic stiffness with sagging, vibrating "
         "cables; every mode found by the Wittrick–Williams count; a mode is labelled cable or "
@@ -1073,7 +1308,7 @@ def _frf_section(peaks: Sequence[FrfPeak], band: Modes, fig_frf: str, dof: int) 
         "phase passes through −π/2 at a lightly damped resonance."
     )
     return (
-        "<h2>Frequency response (FRF)</h2>"
+        '<h2 id="frf-section">Frequency response (FRF)</h2>'
         f'<div class="figs">{fig_frf}</div>'
         + (_table(head, rows, ".4g", row_classes=classes) if rows else "")
         + f"<p>{_e(text)}</p>"
@@ -1082,6 +1317,14 @@ def _frf_section(peaks: Sequence[FrfPeak], band: Modes, fig_frf: str, dof: int) 
 
 def _status_text(res: SweepResult) -> str:
     return ", ".join(f"{k} {msg}" for msg, k in status_counts(res.status).items())
+
+
+def _map_height(res: SweepResult) -> float:
+    """Height [in] of a row of maps 4.6 in wide each, so that its colour bar spans the maps."""
+    poses = np.asarray(res.poses, dtype=float)
+    spans = [float(np.ptp(poses[:, k])) if poses.size else 0.0 for k in (0, 1)]
+    aspect = spans[1] / spans[0] if spans[0] > 0 and spans[1] > 0 else 1.0
+    return float(np.clip(1.1 + 3.5 * aspect, 2.6, 7.5))
 
 
 def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
@@ -1094,42 +1337,51 @@ def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
         dsm_q = "first_frequency_dsm"
         dsm_text = "first natural frequency of the DSM (left, cable modes included)"
     near = "cable_modes_near_first_platform_mode"
-    pairs = [
+    # (sweep, figure id, quantities, caption, colour map, factor, colour bar label)
+    pairs: list[tuple[SweepResult, str, tuple[str, ...], str, str | None, float, str]] = [
         (
             res_f,
-            "workspace_frequency.png",
+            "workspace_frequency",
             (dsm_q, "first_frequency_spring"),
             f"Platform frequency [Hz] on one colour scale: {dsm_text} and first natural "
-            "frequency of the spring model (right).",
+            "frequency of the spring model (right). Axes: x, y [m].",
             None,
+            1.0,
+            "platform frequency [Hz]",
         ),
         (
             res_f,
-            "workspace_cable_modes.png",
+            "workspace_cable_modes",
             (near,),
-            "Cable-mode interference: the number of cable modes within ±10 % of the first "
-            "platform mode of the DSM at each pose (0: no cable mode near it).",
+            "Cable-mode interference: the number of cable modes [-] within ±10 % of the first "
+            "platform mode of the DSM at each pose (0: no cable mode near it). Axes: x, y [m].",
             "magma_r",
+            1.0,
+            "cable modes within ±10 % [-]",
         ),
         (
             res_e,
-            "workspace_pose_error.png",
+            "workspace_pose_error",
             ("pose_error_catenary", "pose_error_spring"),
-            f"Norm of the position error [m] under {maps.load:g} kg added at the centre of mass, "
-            "lengths of each model held: catenary (left) and spring (right) models.",
+            f"Norm of the position error [mm] under {maps.load:g} kg added at the centre of "
+            "mass, lengths of each model held: catenary (left) and spring (right) models, on "
+            "one colour scale. Axes: x, y [m].",
             None,
+            1e3,
+            "|position error| [mm]",
         ),
     ]
-    for res, name, quantities, caption, cmap in pairs:
+    for res, name, quantities, caption, cmap, factor, label in pairs:
         have = [q for q in quantities if q in res.data]
         if not have:
             continue
         vals = np.concatenate([np.asarray(res.data[q], dtype=float).reshape(-1) for q in have])
-        vals = vals[np.isfinite(vals)]
+        vals = factor * vals[np.isfinite(vals)]
         lims = (float(vals.min()), float(vals.max())) if vals.size else (None, None)
         if cmap is not None and vals.size:  # a count: from 0, at least 0..1
             lims = (0.0, max(1.0, float(vals.max())))
-        fig = _new_figure(5.2 * len(have), 4.2)
+        fig = _new_figure(4.6 * len(have) + 1.0, _map_height(res))
+        axes = []
         for k, q in enumerate(have):
             ax = fig.add_subplot(1, len(have), k + 1)
             plot_workspace_slice(
@@ -1141,8 +1393,12 @@ def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
                 vmin=lims[0],
                 vmax=lims[1],
                 cmap=cmap or "viridis",
+                scale=factor,
+                colorbar=False,
             )
             ax.set_title(f"{q}, z = {z:.3g} m", fontsize=9)
+            axes.append(ax)
+        fig.colorbar(axes[0].collections[0], ax=axes, label=label)
         figs.append(page.figure(fig, name, caption, wide=len(have) > 1))
     nx, ny = maps.shape
     return (

@@ -854,13 +854,18 @@ def check_statics(robot: Robot, statics: StaticsResult, *, catenary: bool = Fals
     Raises
     ------
     InvalidInputError
-        Naming ``statics``: not a :class:`StaticsResult`, of another robot, not a solution, or
-        not a catenary solution when ``catenary``.
+        Naming ``statics``: not a :class:`StaticsResult`, of another robot, read from a file
+        (no solved state to start from), not a solution, or not a catenary solution when
+        ``catenary``.
     """
+    from .datasets import DetachedCore
+
     if not isinstance(statics, StaticsResult):
         raise _invalid("statics", f"expected a StaticsResult, got {type(statics).__name__}")
     if statics.robot is not robot and statics.robot != robot:
         raise _invalid("statics", "this statics result belongs to another robot")
+    if isinstance(statics.core, DetachedCore):
+        raise statics.core.error()
     if not statics.success:
         raise _invalid("statics", "the statics result is not a solution")
     if catenary and statics.model != "catenary":

@@ -211,14 +211,16 @@ def grid(
 
 
 SWEEP_FILE_SUFFIXES = (".npz", ".nc")
-"""File formats of :meth:`SweepResult.save`: numpy ``.npz`` and netCDF-3 ``.nc``."""
+"""The formats of :meth:`SweepResult.save` and :meth:`SweepResult.load_file` of their own: numpy
+``.npz`` and netCDF-3 ``.nc`` (both also take ``.json``, and ``load_file`` the CSV table of
+:func:`cdpr_fast.datasets.write`; docs/results.md#files)."""
 
 
-def _sweep_path(path: object) -> Path:
+def _sweep_path(path: object, hint: str = "") -> Path:
     """A :meth:`SweepResult.save` / :meth:`SweepResult.load_file` path, checked."""
     p = Path(path_argument("path", path))
     if p.suffix not in SWEEP_FILE_SUFFIXES:
-        raise _invalid("path", f"expected a .npz or .nc file name, got {p.name!r}")
+        raise _invalid("path", f"expected a .npz or .nc file name{hint}, got {p.name!r}")
     return p
 
 
@@ -257,6 +259,8 @@ _NPZ_KEYS = (
 
 def _sweep_fields_nc(ds: Any) -> dict[str, Any]:
     """The fields of a :class:`SweepResult` from an ``xarray.Dataset``, unchecked."""
+    from .datasets import robot_of
+
     missing = [k for k in ("poses", "status", "cable") if k not in ds.variables]
     missing += [k for k in ("load_wrench", "load_added_mass") if k not in ds.attrs]
     if missing:
@@ -269,14 +273,19 @@ def _sweep_fields_nc(ds: Any) -> dict[str, Any]:
         if k in ("status", "poses", "messages"):
             continue
         arr = np.asarray(v.values)
+        if str(k).endswith("_status") and arr.dtype.kind in "iu":
+            arr = arr.astype(np.float64)  # int32 in the file, float64 in SweepResult.data
         data[str(k)] = arr.reshape(n, -1) if "cable" in v.dims else arr.reshape(n)
+    poses = np.asarray(ds["poses"].values).reshape(n, -1)
+    if poses.shape[1] == 3:  # a point platform: no rotation components in the file
+        poses = np.concatenate([poses, np.zeros_like(poses)], axis=1)
     messages = (
         [str(s) for s in np.asarray(ds["messages"].values).reshape(n)]
         if "messages" in ds.variables
         else [""] * n  # written before messages were kept
     )
     return {
-        "poses": np.asarray(ds["poses"].values).reshape(n, 6),
+        "poses": poses,
         "status": np.asarray(ds["status"].values).reshape(n),
         "messages": messages,
         "data": data,
@@ -285,7 +294,32 @@ def _sweep_fields_nc(ds: Any) -> dict[str, Any]:
         "cable_names": [str(c) for c in np.asarray(ds["cable"].values).reshape(-1)],
         "wrench": np.asarray(ds.attrs["load_wrench"]),
         "added_mass": ds.attrs["load_added_mass"],
+        "robot": robot_of(ds),
     }
+
+
+def _sweep_dataset_fields(ds: Any, source: str) -> dict[str, Any]:
+    """The keyword arguments of :class:`SweepResult` from a dataset of its ``to_xarray``."""
+    field_name = "dataset" if source == "the dataset" else "path"
+    kind = ds.attrs.get("cdpr_fast_result") if hasattr(ds, "attrs") else None
+    if kind != "SweepResult":
+        what = f"a {kind}" if isinstance(kind, str) else "no cdpr_fast result"
+        raise _invalid(field_name, f"{source}: not a sweep result (it holds {what})")
+    try:
+        fields = _sweep_fields_nc(ds)
+    except MemoryError:
+        raise
+    except Exception as exc:
+        reason = str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)
+        raise _invalid(
+            field_name, f"{source}: not a sweep result ({type(exc).__name__}: {reason})"
+        ) from None
+    try:
+        return _checked_sweep_fields(Path(source), fields)
+    except InvalidInputError as exc:
+        if field_name == "path":
+            raise
+        raise _invalid(field_name, str(exc).removeprefix("path: ")) from None
 
 
 def _checked_sweep_fields(path: Path, f: dict[str, Any]) -> dict[str, Any]:
@@ -348,6 +382,7 @@ def _checked_sweep_fields(path: Path, f: dict[str, Any]) -> dict[str, Any]:
         "axes": axes,
         "cable_names": tuple(names),
         "load": {"wrench": wrench.reshape(6).astype(np.float64), "added_mass": float(added)},
+        "robot": f.get("robot"),
     }
 
 
@@ -377,6 +412,11 @@ class SweepResult:
     cable_names : tuple of str
     load : dict
         ``{"wrench": (6,), "added_mass": float}`` of the pose-error load.
+    quantities : tuple of str or None
+        The quantity groups asked of :func:`sweep` (None: not known, e.g. a result built by
+        hand or read from a file); :meth:`to_xarray` writes only their quantities.
+    robot : Robot or None
+        The robot swept (its TOML text goes into :meth:`to_xarray`).
     """
 
     poses: FloatArray
@@ -387,6 +427,8 @@ class SweepResult:
     axes: dict[str, FloatArray] = field(default_factory=dict)
     cable_names: tuple[str, ...] = ()
     load: dict[str, Any] = field(default_factory=dict)
+    quantities: tuple[str, ...] | None = None
+    robot: Robot | None = field(default=None, repr=False, compare=False)
 
     @property
     def success(self) -> NDArray[np.bool_]:
@@ -428,43 +470,28 @@ class SweepResult:
         Returns
         -------
         xarray.Dataset
-            One variable per quantity of :attr:`data`, and ``status``, ``messages`` (strings)
-            and ``poses``; dimensions ``x, y, z`` (a grid) or ``pose``, and ``cable``; the load
-            in the attributes ``load_wrench`` and ``load_added_mass``.
+            One variable per quantity of :attr:`data` that the sweep was asked for (all of
+            them when :attr:`quantities` is None), and ``status``, ``messages`` (strings) and
+            ``poses``, each with ``units`` and ``long_name``; dimensions ``x, y, z`` (a grid)
+            or ``pose``, ``cable`` and ``component`` (3 for a point platform); statuses int32;
+            the load in the attributes ``load_wrench`` and ``load_added_mass``, the robot's
+            TOML text (when known) and the package version as attributes (docs/results.md).
         """
-        import xarray as xr
+        from .datasets import sweep_dataset
 
-        if self.grid_shape:
-            coords: dict[str, Any] = dict(self.axes)
-            dims: tuple[str, ...] = ("x", "y", "z")
-            shape = self.grid_shape
-        else:
-            coords = {"pose": np.arange(self.poses.shape[0])}
-            dims = ("pose",)
-            shape = (self.poses.shape[0],)
-        coords["cable"] = list(self.cable_names)
-        coords["component"] = ["x", "y", "z", "rx", "ry", "rz"]
-        variables: dict[str, Any] = {}
-        for k, v in self.data.items():
-            if v.ndim == 2:
-                variables[k] = ((*dims, "cable"), v.reshape(*shape, v.shape[1]))
-            else:
-                variables[k] = (dims, v.reshape(shape))
-        variables["status"] = (dims, self.status.reshape(shape))
-        variables["messages"] = (dims, np.array(self.messages, dtype=str).reshape(shape))
-        variables["poses"] = ((*dims, "component"), self.poses.reshape(*shape, 6))
-        ds = xr.Dataset(variables, coords=coords)
-        ds.attrs["load_wrench"] = np.asarray(self.load.get("wrench", np.zeros(6)))
-        ds.attrs["load_added_mass"] = float(self.load.get("added_mass", 0.0))
-        return ds
+        return sweep_dataset(self)
 
     def save(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
-        """Save as ``.npz`` (numpy) or ``.nc`` (netCDF-3, needs xarray).
+        """Save as ``.npz`` (numpy), ``.nc`` (netCDF-3) or ``.json`` (both need xarray).
+
+        ``.nc`` and ``.json`` hold :meth:`to_xarray` (docs/results.md). A sweep's CSV table
+        is written by ``cdpr_fast.datasets.write(result.to_xarray(), "sweep.csv")`` (or
+        ``cdpr-fast workspace --out sweep.csv``); this method refuses ``.csv``.
 
         Parameters
         ----------
         path : str or os.PathLike
-            File name ending in ``.npz`` or ``.nc``; its directory must exist.
+            File name ending in ``.npz``, ``.nc`` or ``.json``; its directory must exist.
         overwrite : bool, optional
             Replace an existing file. Default False: an existing file is refused.
 
@@ -477,65 +504,101 @@ class SweepResult:
         Raises
         ------
         InvalidInputError
-            If ``path`` is not a ``.npz`` or ``.nc`` path, its directory does not exist, the
-            file exists (without ``overwrite=True``) or cannot be written (``field`` is
-            ``"path"``).
+            If ``path`` is not a ``.npz``, ``.nc`` or ``.json`` path, its directory does not
+            exist, the file exists (without ``overwrite=True``) or cannot be written (``field``
+            is ``"path"``).
         """
-        p = _sweep_path(path)
+        p = Path(path_argument("path", path))
+        if p.suffix in (".nc", ".json"):
+            from .datasets import write as write_dataset
+
+            if not isinstance(overwrite, (bool, np.bool_)):
+                raise _invalid("overwrite", f"expected True or False, got {overwrite!r}")
+            return write_dataset(self.to_xarray(), p, overwrite=bool(overwrite))
+        p = _sweep_path(
+            p, " (or .json; the CSV table: cdpr_fast.datasets.write(result.to_xarray(), path))"
+        )
         if not isinstance(overwrite, (bool, np.bool_)):
             raise _invalid("overwrite", f"expected True or False, got {overwrite!r}")
-        if p.suffix == ".nc":
-            ds = self.to_xarray()
+        arrays: dict[str, Any] = {f"data_{k}": v for k, v in self.data.items()}
+        arrays.update({f"axis_{k}": v for k, v in self.axes.items()})
+        arrays.update(
+            poses=self.poses,
+            status=self.status,
+            messages=np.array(self.messages, dtype=str),
+            grid_shape=np.array(self.grid_shape, dtype=np.int64),
+            cable_names=np.array(self.cable_names, dtype=str),
+            load_wrench=np.asarray(self.load.get("wrench", np.zeros(6))),
+            load_added_mass=np.array(float(self.load.get("added_mass", 0.0))),
+        )
 
-            def write(f: BinaryIO) -> None:
-                ds.to_netcdf(f, engine="scipy")
-
-        else:
-            arrays: dict[str, Any] = {f"data_{k}": v for k, v in self.data.items()}
-            arrays.update({f"axis_{k}": v for k, v in self.axes.items()})
-            arrays.update(
-                poses=self.poses,
-                status=self.status,
-                messages=np.array(self.messages, dtype=str),
-                grid_shape=np.array(self.grid_shape, dtype=np.int64),
-                cable_names=np.array(self.cable_names, dtype=str),
-                load_wrench=np.asarray(self.load.get("wrench", np.zeros(6))),
-                load_added_mass=np.array(float(self.load.get("added_mass", 0.0))),
-            )
-
-            def write(f: BinaryIO) -> None:
-                np.savez(f, **arrays)
+        def write(f: BinaryIO) -> None:
+            np.savez(f, **arrays)
 
         write_whole(p, write, overwrite=bool(overwrite))
         return p
 
     @classmethod
+    def from_xarray(cls, dataset: Any) -> SweepResult:
+        """The result held by a dataset of :meth:`to_xarray`.
+
+        Parameters
+        ----------
+        dataset : xarray.Dataset
+
+        Returns
+        -------
+        SweepResult
+            Plain data; ``quantities`` None; ``robot`` from the ``robot`` attribute (None
+            without one); ``status`` int32 and the ``*_status`` quantities float64, as
+            :func:`sweep` gives them.
+
+        Raises
+        ------
+        InvalidInputError
+            Not the dataset of a sweep (``field`` ``"dataset"``).
+        """
+        return cls(**_sweep_dataset_fields(dataset, "the dataset"))
+
+    @classmethod
     def load_file(cls, path: str | os.PathLike[str]) -> SweepResult:
-        """Read a result written by :meth:`save` (``.npz`` or ``.nc``).
+        """Read a result written by :meth:`save` or :func:`cdpr_fast.datasets.write`.
+
+        (A sweep result's ``load`` is its pose-error load, so the reader is ``load_file``, the
+        name every result class uses.)
 
         Parameters
         ----------
         path : str or os.PathLike
-            A ``.npz`` or ``.nc`` file written by :meth:`save`.
+            A ``.npz`` or ``.nc`` file written by :meth:`save`, or a ``.csv`` or ``.json``
+            file of :func:`cdpr_fast.datasets.write`.
 
         Returns
         -------
         SweepResult
             Equal to the one saved: ``status`` int32, ``messages`` kept (a ``.nc`` file written
-            before messages were saved gives empty ones).
+            before messages were saved gives empty ones); ``robot`` from the file's ``robot``
+            attribute (None for ``.npz``); ``quantities`` None.
 
         Raises
         ------
         InvalidInputError
-            If ``path`` is not a ``.npz`` or ``.nc`` path, does not exist or cannot be read, or
-            the file is not a sweep result (not a ``.npz``/netCDF-3 file, truncated, or without
-            the entries of a sweep, or inconsistent ones); the message names the file and
-            ``field`` is ``"path"``.
+            If ``path`` is not a ``.npz``, ``.nc``, ``.csv`` or ``.json`` path, does not exist
+            or cannot be read, or the file is not a sweep result (not a ``.npz``/netCDF-3 file,
+            truncated, or without the entries of a sweep, or inconsistent ones); the message
+            names the file and ``field`` is ``"path"``.
         """
-        p = _sweep_path(path)
+        p = Path(path_argument("path", path))
+        if p.suffix in (".csv", ".json"):
+            from .datasets import read
+
+            return cls(**_sweep_dataset_fields(read(p), str(p)))
+        p = _sweep_path(p, " (or .csv, .json)")
         netcdf = p.suffix == ".nc"
         if netcdf:
-            import xarray  # noqa: F401 (the optional extra: ImportError before reading)
+            from .datasets import require_xarray
+
+            require_xarray()  # the optional extra: an ImportError before reading
         try:
             f = open(p, "rb")  # closed by the with below
         except FileNotFoundError:
@@ -805,4 +868,6 @@ def sweep(
         axes=dict(axes),
         cable_names=robot.cable_names,
         load={"wrench": wrench, "added_mass": added},
+        quantities=tuple(q for q in QUANTITIES if q in quantities or q == "statics"),
+        robot=robot,
     )
