@@ -486,11 +486,14 @@ def test_report_echoes_its_input_and_states_its_assumptions(tmp_path, robots):
 
 def test_report_warnings_are_listed(tmp_path, robots, monkeypatch):
     from cdpr_fast import report as R
+    from cdpr_fast.errors import warn as cdpr_warn
 
     plot = R.plot_tensions
 
     def plot_and_warn(*args, **kwargs):
-        warnings.warn("something to know", UserWarning, stacklevel=2)
+        # A warning of the package (they go through cdpr_fast.errors.warn, which the report
+        # collects per thread without touching the global warning filters).
+        cdpr_warn("something to know", UserWarning)
         return plot(*args, **kwargs)
 
     monkeypatch.setattr(R, "plot_tensions", plot_and_warn)

@@ -305,3 +305,28 @@ def test_dask_back_to_back_sweeps_on_one_client(r8):
                 np.testing.assert_array_equal(remote.data["tensions"], local.data["tensions"])
             # Nothing of the sweeps is left on the cluster.
             assert not client.who_has()
+
+
+def test_collected_warnings_stay_in_their_thread():
+    """collect_warnings gathers only its own thread's warnings; others are emitted as usual."""
+    from cdpr_fast.errors import collect_warnings, warn
+
+    seen = threading.Event()
+    done = threading.Event()
+
+    def other() -> None:
+        seen.wait()
+        warn("from the other thread", ConvergenceWarning)
+        done.set()
+
+    t = threading.Thread(target=other)
+    with warnings.catch_warnings(record=True) as outside:
+        warnings.simplefilter("always")
+        t.start()
+        with collect_warnings() as mine:
+            warn("from this thread", ConvergenceWarning)
+            seen.set()
+            done.wait(5)
+        t.join()
+    assert [str(w) for w in mine] == ["from this thread"]
+    assert [str(w.message) for w in outside] == ["from the other thread"]

@@ -16,7 +16,6 @@ Units: SI (m, N, kg, rad); frequencies in Hz.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -42,7 +41,14 @@ from .dynamics import (
     match_modes,
     natural_frequencies,
 )
-from .errors import STATUS_MESSAGES, ConvergenceError, InvalidInputError, ModelValidityWarning
+from .errors import (
+    STATUS_MESSAGES,
+    ConvergenceError,
+    InvalidInputError,
+    ModelValidityWarning,
+    collect_warnings,
+)
+from .errors import warn as _warn
 from .pose import Pose
 from .robot import Robot
 from .statics import (
@@ -818,11 +824,13 @@ class PoseAnalysis:
         modes: Modes | None = None
         if top > 0:
             try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", ModelValidityWarning)
+                with collect_warnings() as caught:  # the FRF warns about its own band
                     modes = self.modes("dsm", fmax=top)
+                for w in caught:
+                    if not isinstance(w, ModelValidityWarning):
+                        _warn(str(w), type(w))
             except (InvalidInputError, ConvergenceError) as exc:
-                warnings.warn(
+                _warn(
                     f"FRF peaks not tied to natural frequencies: {exc}",
                     ModelValidityWarning,
                     stacklevel=2,

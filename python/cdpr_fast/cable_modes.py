@@ -30,7 +30,6 @@ its largest displacement over the returned points is 1 m.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +38,7 @@ from numpy.typing import ArrayLike, NDArray
 from .catenary import as_float_array
 from .dynamics import Modes, dsm_core
 from .errors import InvalidInputError, ModelValidityWarning, check_int
+from .errors import warn as _warn
 from .robot import Robot
 from .statics import StaticsResult
 
@@ -384,7 +384,7 @@ def _pure_cable_mode(
         )
     scale = float(np.linalg.norm(wrench, axis=0).max())
     if padded[order[position]] > 1e-6 * scale:
-        warnings.warn(
+        _warn(
             f"the clamped cable modes at {omega / (2 * np.pi):.6g} Hz leave a net wrench "
             f"{padded[order[position]] / scale:.2e} (relative) on the platform: the shape "
             "returned is the closest to a pure cable mode",

@@ -23,7 +23,6 @@ errors as the general path, which takes every other argument (``tests/test_caten
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -41,7 +40,9 @@ from .errors import (
     InvalidInputWarning,
     check_int,
     check_threads,
+    collect_warnings,
 )
+from .errors import warn as _warn
 
 __all__ = [
     "CableState",
@@ -237,7 +238,7 @@ def report_failures(status: IntArray, what: str, *, stacklevel: int = 3) -> None
     )
     first = int(np.flatnonzero(failed.reshape(-1))[0])
     category = InvalidInputWarning if (status == STATUS_INVALID_INPUT).any() else ConvergenceWarning
-    warnings.warn(
+    _warn(
         f"{what}: {int(failed.sum())} of {status.size} items failed ({summary}); "
         f"their outputs are NaN (first failed flat index: {first})",
         category,
@@ -787,11 +788,13 @@ def profile_between(
         )
     fx = np.einsum("...i,...i->...", k.force, u)
     fz = k.force[..., 2]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", InvalidInputWarning)
+    with collect_warnings() as caught:  # failed cables are NaN below, reported by the solve
         pts = profile(
             np.where(np.isnan(fx), 0.0, fx), np.where(np.isnan(fz), -1.0, fz), l0, weight, ea, n=n
         )
+    for w in caught:
+        if not isinstance(w, InvalidInputWarning):
+            _warn(str(w), type(w))
     world = a_pt[..., None, :] + pts[..., 0:1] * u[..., None, :]
     world[..., 2] += pts[..., 1]
     world[np.isnan(fx)] = np.nan

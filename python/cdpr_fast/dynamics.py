@@ -24,7 +24,6 @@ assurance criterion.
 from __future__ import annotations
 
 import os
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -36,7 +35,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .catenary import as_float_array
-from .errors import ConvergenceError, InvalidInputError, ModelValidityWarning, check_int
+from .errors import (
+    ConvergenceError,
+    InvalidInputError,
+    ModelValidityWarning,
+    check_int,
+    collect_warnings,
+)
+from .errors import warn as _warn
 from .pose import skew
 from .robot import Robot
 from .statics import StaticsResult, check_statics, stiffness_matrix
@@ -976,7 +982,7 @@ def _warn_axial(core: Any, omega_max: float, *, stacklevel: int = 3) -> None:
     wax = core.cable_parameters()["axial_frequency"]
     ratio = omega_max / float(np.min(wax))
     if ratio > AXIAL_WARNING_RATIO:
-        warnings.warn(
+        _warn(
             f"the band reaches {100 * ratio:.4g} % of a cable's first axial frequency "
             f"({float(np.min(wax)) / (2 * np.pi):.4g} Hz): the DSM neglects axial inertia, "
             f"error ~ (ω/ω_ax)² = {100 * ratio * ratio:.4g} %",
@@ -1385,7 +1391,7 @@ def _cable_energy(
 
 def _warn_ill_conditioned(f: FloatArray, ill: NDArray[np.bool_], *, stacklevel: int) -> None:
     if ill.any():
-        warnings.warn(
+        _warn(
             f"natural frequencies {np.round(f[ill], 6).tolist()} Hz lie within "
             f"{ILL_CONDITIONED_RTOL:g} of a cable's clamped frequency: their mode shapes and "
             "labels are ill-conditioned",
@@ -1469,8 +1475,7 @@ def _platform_modes(
     band_top: float | None = f_guess if max(2 * k, 16) <= n <= max_modes else None
     n = min(max(n, 2 * k, 16), max_modes)
     while True:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", ModelValidityWarning)  # re-issued for what is kept
+        with collect_warnings() as caught:
             full = natural_frequencies(
                 robot,
                 statics,
@@ -1481,6 +1486,9 @@ def _platform_modes(
                 elements=elements,
                 max_modes=max_modes,
             )
+        for w in caught:  # ModelValidityWarning is re-issued below for what is kept
+            if not isinstance(w, ModelValidityWarning):
+                _warn(str(w), type(w))
         band_top = None
         n = full.frequencies.size
         f, ps = full.frequencies, full.platform_share

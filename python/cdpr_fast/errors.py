@@ -8,6 +8,11 @@ the Rust core carry the offending ``field`` and ``value`` (input errors) or the 
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
+
 
 class CdprError(Exception):
     """Base class of all cdpr_fast errors.
@@ -168,4 +173,47 @@ __all__ = [
     "InvalidInputWarning",
     "ModelValidityWarning",
     "SlackCableError",
+    "collect_warnings",
+    "warn",
 ]
+
+
+_COLLECTED: ContextVar[list[Warning] | None] = ContextVar("cdpr_fast_warnings", default=None)
+
+
+def warn(message: str, category: type[Warning], stacklevel: int = 2) -> None:
+    """Emit a cdpr_fast warning, or collect it inside :func:`collect_warnings`.
+
+    The package's own warnings go through here instead of :func:`warnings.warn` so that a
+    caller can gather them without touching the global warning filters
+    (``warnings.catch_warnings`` is not thread-safe: warnings of other threads get lost).
+
+    Parameters
+    ----------
+    message : str
+    category : type of Warning
+    stacklevel : int, optional
+        As in :func:`warnings.warn`, counted from the caller of this function.
+    """
+    sink = _COLLECTED.get()
+    if sink is not None:
+        sink.append(category(message))
+        return
+    warnings.warn(message, category, stacklevel=stacklevel + 1)
+
+
+@contextmanager
+def collect_warnings() -> Iterator[list[Warning]]:
+    """Gather the package's warnings emitted in this thread (and context) instead of emitting.
+
+    Yields
+    ------
+    list of Warning
+        The warnings, in order; ``str(w)`` is the message and ``type(w)`` the category.
+    """
+    sink: list[Warning] = []
+    token = _COLLECTED.set(sink)
+    try:
+        yield sink
+    finally:
+        _COLLECTED.reset(token)

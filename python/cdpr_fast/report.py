@@ -33,7 +33,6 @@ import shutil
 import signal
 import threading
 import time
-import warnings
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -58,7 +57,7 @@ from .analysis import (
     workspace_maps,
 )
 from .dynamics import FrfPeak, Modes
-from .errors import CdprError, InvalidInputError
+from .errors import CdprError, InvalidInputError, collect_warnings
 from .plotting import (
     plot_frequencies,
     plot_frf,
@@ -666,8 +665,7 @@ def write_report(
 
     staging: _Staging | None = None
     try:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
+        with collect_warnings() as caught:
             steps.emit(0)
 
             # -- statics and the robot figure ------------------------------------------------------
@@ -847,7 +845,7 @@ def write_report(
                 steps.sweeps_done()
 
         for w in caught:
-            text = str(w.message).strip().splitlines()[0] if str(w.message).strip() else ""
+            text = str(w).strip().splitlines()[0] if str(w).strip() else ""
             if text and text not in notes:
                 notes.append(text)
         data["warnings"] = notes
