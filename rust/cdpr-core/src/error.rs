@@ -161,36 +161,18 @@ impl CdprError {
                 iterations,
                 residual,
             },
-            CdprError::Slack {
-                context,
-                mut cables,
-            } => {
-                cables.insert(0, index);
-                CdprError::Slack {
-                    context: format!("{label}: {context}"),
-                    cables,
-                }
-            }
-            CdprError::Infeasible {
-                context,
-                mut cables,
-            } => {
-                cables.insert(0, index);
-                CdprError::Infeasible {
-                    context: format!("{label}: {context}"),
-                    cables,
-                }
-            }
-            CdprError::Degenerate {
-                context,
-                mut cables,
-            } => {
-                cables.insert(0, index);
-                CdprError::Degenerate {
-                    context: format!("{label}: {context}"),
-                    cables,
-                }
-            }
+            CdprError::Slack { context, cables } => CdprError::Slack {
+                context: format!("{label}: {context}"),
+                cables: with_first(index, cables),
+            },
+            CdprError::Infeasible { context, cables } => CdprError::Infeasible {
+                context: format!("{label}: {context}"),
+                cables: with_first(index, cables),
+            },
+            CdprError::Degenerate { context, cables } => CdprError::Degenerate {
+                context: format!("{label}: {context}"),
+                cables: with_first(index, cables),
+            },
             CdprError::Interrupted => CdprError::Interrupted,
         }
     }
@@ -224,6 +206,12 @@ impl CdprError {
             other => other,
         }
     }
+}
+
+/// `cables` with `index` in front: the cable an error is located at comes first.
+fn with_first(index: usize, mut cables: Vec<usize>) -> Vec<usize> {
+    cables.insert(0, index);
+    cables
 }
 
 /// Check that `value` is finite, naming `field` otherwise.
