@@ -128,3 +128,60 @@ def test_bad_input(r8):
     with pytest.warns(Warning):
         res = W.sweep(r8, [[0, 0, 1, 0, 0, 0], [0, 0, np.nan, 0, 0, 0]], progress=False)
     assert res.status.tolist()[0] == 0 and res.status[1] != 0
+
+
+@pytest.mark.parametrize(
+    ("name", "box"),
+    [
+        ("r8", {"x": (-1.2, 1.2, 3), "y": (-0.8, 0.8, 2), "z": (0.6, 1.8, 2)}),
+        ("cogiro", {"x": (-4.0, 4.0, 3), "y": (-3.0, 3.0, 2), "z": (1.0, 4.0, 2)}),
+    ],
+)
+def test_first_platform_frequency_is_the_first_platform_mode(robots, name, box):
+    """Every pose's sweep value is the first mode of ``platform_modes=1`` (docs/workspace.md)."""
+    robot = robots[name]
+    g = W.grid(robot, **box)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = W.sweep(robot, g, quantities=("statics", "platform_frequency"))
+    fp = res.data["first_platform_frequency_dsm"]
+    near = res.data["cable_modes_near_first_platform_mode"]
+    assert res.success.any()
+    assert "first_frequency_dsm" not in res.data  # not asked for
+    checked = 0
+    for k in np.flatnonzero(res.success):
+        st = S.inverse_statics(robot, res.poses[k])
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            md = D.natural_frequencies(robot, st, platform_modes=1)
+        if md.frequencies.size == 0:  # the completeness bound: no platform mode at all
+            assert fp[k] == np.inf and near[k] == 0
+            continue
+        # Both converge to rtol 1e-9 (sweep) and 1e-10 (natural_frequencies): 2e-9 covers both.
+        assert fp[k] == pytest.approx(md.frequencies[0], rel=2e-9)
+        assert near[k] == md.nearby_cable_modes[0].size
+        checked += 1
+    assert checked >= 4
+    assert (res.data["platform_frequency_status"][res.success] == 0).all()
+    assert np.isnan(fp[~res.success]).all() and np.isnan(near[~res.success]).all()
+
+
+def test_platform_frequency_does_not_depend_on_threads(r8):
+    g = W.grid(r8, x=(-1.2, 1.2, 4), y=0.3, z=(0.6, 1.8, 3))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        a = W.sweep(r8, g, quantities=("platform_frequency",), threads=1)
+        b = W.sweep(r8, g, quantities=("platform_frequency",), parallel=True, chunk=5)
+    for key in ("first_platform_frequency_dsm", "cable_modes_near_first_platform_mode"):
+        np.testing.assert_array_equal(a.data[key], b.data[key])
+
+
+def test_a_robot_without_platform_modes_gives_inf(fc8):
+    """FC8: no mode has half its energy in the platform (docs/dynamics.md#the-flagship-result)."""
+    g = W.grid(fc8, x=(-0.05, 0.05, 2), y=0.0, z=2.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = W.sweep(fc8, g, quantities=("platform_frequency",))
+    assert res.success.all()
+    assert (res.data["first_platform_frequency_dsm"] == np.inf).all()
+    assert (res.data["cable_modes_near_first_platform_mode"] == 0).all()

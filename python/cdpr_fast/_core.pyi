@@ -202,6 +202,9 @@ class DsmCore:
     def counts(
         self, omegas: _F, *, fe: bool = False, parallel: bool = True
     ) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
+    def eigenvalues(
+        self, omegas: _F, index: NDArray[np.int64], *, fe: bool = False, parallel: bool = True
+    ) -> NDArray[np.float64]: ...
     def undamped(self, omegas: _F, *, fe: bool = False, parallel: bool = True) -> _F: ...
     def damped(
         self,
@@ -231,6 +234,23 @@ class SweepCore:
     def counts(
         self, items: NDArray[np.int64], omegas: _F, *, parallel: bool = True
     ) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
+    def undamped(
+        self, items: NDArray[np.int64], omegas: _F, *, parallel: bool = True
+    ) -> NDArray[np.float64]: ...
+    def cable_blocks(
+        self, items: NDArray[np.int64], omegas: _F, *, parallel: bool = True
+    ) -> NDArray[np.float64]: ...
+    def eigenvalues(
+        self,
+        items: NDArray[np.int64],
+        omegas: _F,
+        index: NDArray[np.int64],
+        *,
+        parallel: bool = True,
+    ) -> NDArray[np.float64]: ...
+    def platform(
+        self, items: NDArray[np.int64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
 
 def workspace_sweep(
     robot: RobotCore,

@@ -60,6 +60,7 @@ from .statics import (
     pose_error,
     stiffness_matrix,
 )
+from .workspace import QUANTITIES as SWEEP_QUANTITIES
 from .workspace import SweepResult
 
 __all__ = [
@@ -70,6 +71,7 @@ __all__ = [
     "MODE_METHODS",
     "POSE_ERROR_CASES",
     "STIFFNESS_MODELS",
+    "SWEEP_QUANTITIES",
     "PoseAnalysis",
     "ProgressCallback",
     "WorkspaceMaps",
@@ -1241,7 +1243,10 @@ def workspace_maps(
         return update
 
     res_f = workspace.sweep(
-        robot, poses, quantities=("statics", "stiffness", "frequency"), progress=stage(0)
+        robot,
+        poses,
+        quantities=("statics", "stiffness", "frequency", "platform_frequency"),
+        progress=stage(0),
     )
     res_e = workspace.sweep(
         robot, poses, quantities=("statics", "pose_error"), load=load, progress=stage(1)

@@ -47,6 +47,7 @@ from .analysis import (
     MAX_WORKSPACE_POSES,
     MODE_METHODS,
     STIFFNESS_MODELS,
+    SWEEP_QUANTITIES,
     PoseAnalysis,
     ProgressCallback,
     check_limit,
@@ -685,7 +686,7 @@ def _opts_workspace(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--quantities",
         nargs="+",
-        choices=("statics", "stiffness", "pose_error", "frequency"),
+        choices=SWEEP_QUANTITIES,
         default=None,
         help="what to compute at each pose (default: all)",
     )

@@ -910,6 +910,17 @@ SWEEP_QUANTITIES: dict[str, tuple[str, str, str]] = {
         "clamped-cable natural frequencies below the first sag-static frequency",
     ),
     "frequency_status": ("frequency", "1", "status of the natural frequencies"),
+    "first_platform_frequency_dsm": (
+        "platform_frequency",
+        "Hz",
+        "first natural frequency with a platform share above the threshold, DSM",
+    ),
+    "cable_modes_near_first_platform_mode": (
+        "platform_frequency",
+        "1",
+        "cable modes within the cable band of the first platform mode, DSM",
+    ),
+    "platform_frequency_status": ("platform_frequency", "1", "status of the platform frequency"),
 }
 """Quantity group, unit and long name of each :attr:`SweepResult.data` key."""
 

@@ -53,6 +53,8 @@ __all__ = [
     "FrfPeak",
     "ModePair",
     "Modes",
+    "bracketed_roots",
+    "cable_energy",
     "dsm_core",
     "dynamic_stiffness",
     "frequency_response",
@@ -62,7 +64,7 @@ __all__ = [
     "mass_matrix",
     "match_modes",
     "natural_frequencies",
-    "wittrick_williams_bisect",
+    "wittrick_williams_roots",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -1040,8 +1042,93 @@ def _multiplicity(f: FloatArray, rtol: float) -> NDArray[np.int64]:
     return mult
 
 
-def wittrick_williams_bisect(
-    count: Callable[[FloatArray, NDArray[np.intp]], NDArray[np.int64]],
+def bracketed_roots(
+    f: Callable[[FloatArray, NDArray[np.intp]], FloatArray],
+    lo: FloatArray,
+    hi: FloatArray,
+    *,
+    rtol: float,
+    max_iter: int = 100,
+) -> tuple[FloatArray, FloatArray]:
+    """Narrow brackets ``[lo, hi]`` each holding one sign change of ``f`` (a regula falsi).
+
+    The regula falsi with the Anderson–Björck modification (Anderson and Björck, 1973; the
+    Illinois method of Dowell and Jarratt, 1971, with a better weight): the secant point of the
+    bracket; when the new point keeps the sign of the newest one, the far end's value is scaled
+    by ``1 − f3/f2`` (0.5 when that is not positive), so both ends converge superlinearly. A
+    secant point within half the tolerance of the newest point is moved 0.5 ``rtol`` past it,
+    which closes the bracket; one outside the bracket, or not finite, is replaced by the
+    midpoint, and so is the next point whenever the newest value is not below half the one
+    before it (a safeguard in the spirit of Dekker's and Brent's: stagnation falls back on
+    bisection). All brackets advance together, one batched call of
+    ``f`` per step. Used on ``det K_R(ω)`` between consecutive Wittrick–Williams counts once a
+    bracket holds one natural frequency and no cable pole: there ``det K_R`` is continuous and
+    changes sign once (docs/dynamics.md#wittrick-williams).
+
+    Parameters
+    ----------
+    f : callable
+        ``f(omega, entries)``: the function of the entries ``entries`` at ``omega``, shape (k,).
+    lo, hi : numpy.ndarray, shape (n,)
+        Brackets with ``f(lo) f(hi) <= 0``; not modified.
+    rtol : float
+        Relative width at which a bracket is converged.
+    max_iter : int, optional
+        Steps at most (then the brackets are returned as they are).
+
+    Returns
+    -------
+    lo, hi : numpy.ndarray, shape (n,)
+        The narrowed brackets; ``f`` still changes sign in each.
+    """
+    # x2 is the newest point, x1 the other end of the bracket (Anderson–Björck form).
+    x1, x2 = lo.copy(), hi.copy()
+    every = np.arange(x1.size)
+    both = f(np.concatenate([x1, x2]), np.concatenate([every, every]))
+    f1, f2 = both[: x1.size].copy(), both[x1.size :].copy()
+    f_before = np.full(x1.size, np.inf)  # |f| at the point before the newest
+    for _ in range(max_iter):
+        act = np.flatnonzero(
+            (np.abs(x2 - x1) > rtol * np.maximum(np.abs(x1), np.abs(x2))) & (f1 != 0) & (f2 != 0)
+        )
+        if act.size == 0:
+            break
+        a1, a2, y1, y2 = x1[act], x2[act], f1[act], f2[act]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = a2 - y2 * (a2 - a1) / (y2 - y1)
+        lo_, hi_ = np.minimum(a1, a2), np.maximum(a1, a2)
+        # Closing step: a secant point within half the tolerance of the newest point: that
+        # point is within the tolerance of the root, and one 0.5 rtol past it (towards the
+        # other end) closes the bracket.
+        h = 0.5 * rtol * np.abs(a2)
+        towards = np.sign(a1 - a2)
+        closing = np.abs(c - a2) < h
+        c = np.where(closing, a2 + towards * h, c)
+        # Safeguard: when the newest value did not halve on the one before, bisect.
+        slow = np.abs(y2) > 0.5 * f_before[act]
+        bad = ~np.isfinite(c) | (c <= lo_) | (c >= hi_) | slow
+        c[bad] = 0.5 * (lo_[bad] + hi_[bad])
+        y3 = f(c, act)
+        # A sign change against the newest point: it becomes the other end, unweighted;
+        # else the other end stays, its value scaled by m = 1 − f3/f2 (0.5 when m <= 0).
+        flip = np.sign(y3) != np.sign(y2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            m = 1.0 - y3 / y2
+        m = np.where((m > 0) & np.isfinite(m), m, 0.5)
+        f_before[act] = np.abs(y2)
+        x1[act] = np.where(flip, a2, a1)
+        f1[act] = np.where(flip, y2, m * y1)
+        x2[act], f2[act] = c, y3
+    # A zero hit exactly: a degenerate bracket at the root.
+    z1, z2 = f1 == 0, f2 == 0
+    x2[z1], x1[z2] = x1[z1], x2[z2]
+    a, b = np.minimum(x1, x2), np.maximum(x1, x2)
+    return a, b
+
+
+def wittrick_williams_roots(
+    counts: Callable[[FloatArray, NDArray[np.intp]], tuple[NDArray[np.int64], NDArray[np.int64]]],
+    eigenvalue: Callable[[FloatArray, NDArray[np.intp], NDArray[np.int64]], FloatArray],
     target: NDArray[np.int64],
     lo: FloatArray,
     hi: FloatArray,
@@ -1049,20 +1136,25 @@ def wittrick_williams_bisect(
     rtol: float,
     max_iter: int = 200,
 ) -> tuple[FloatArray, FloatArray]:
-    """Narrow brackets ``[lo, hi]`` of natural frequencies by bisection on the mode count.
+    """Narrow brackets of natural frequencies: the count isolates, a regula falsi converges.
 
     Entry k brackets the ``target[k]``-th natural frequency: ``count(lo) < target <=
-    count(hi)``. Each step halves every bracket wider than ``rtol * hi`` with one batched call
-    of ``count``, so one search serves the modes of one pose and the first mode of every pose of
-    a sweep alike (docs/dynamics.md#wittrick-williams). The count is exact at every trial
-    frequency, poles of the cable DSMs included, so no root is missed or taken twice.
+    count(hi)``. Brackets are bisected on the Wittrick–Williams count (one batched call per
+    step, exact at every trial frequency, so no root is missed or taken twice) until each
+    holds one natural frequency and no cable pole (``J0`` the same at both ends); such a
+    bracket is then narrowed by :func:`bracketed_roots` on the eigenvalue of ``K_R`` that
+    changes sign in it, the ``s``-th smallest with ``s`` the negative count at its bottom
+    (continuous and decreasing there, with one zero: docs/dynamics.md#wittrick-williams).
+    Coincident frequencies (a bracket that never isolates) are bisected to ``rtol``.
 
     Parameters
     ----------
-    count : callable
-        ``count(omega, entries)``: the Wittrick–Williams count ``J`` (natural frequencies below
-        ``omega``) of the entries ``entries`` (indices into the brackets) at ``omega`` [rad/s],
-        both shape (k,).
+    counts : callable
+        ``counts(omega, entries) -> (j0, count)``: ``Σ J0_i`` and the count ``J`` of the
+        entries ``entries`` at ``omega`` [rad/s], shape (k,).
+    eigenvalue : callable
+        ``eigenvalue(omega, entries, index)``: the ``index``-th smallest eigenvalue (0-based) of
+        the undamped ``K_R`` of the entries at ``omega``.
     target : numpy.ndarray of int, shape (n,)
         Which natural frequency (1-based) each bracket holds.
     lo, hi : numpy.ndarray, shape (n,)
@@ -1070,7 +1162,7 @@ def wittrick_williams_bisect(
     rtol : float
         Relative width at which a bracket is converged.
     max_iter : int, optional
-        Bisection steps at most (200 halve any bracket of doubles).
+        Bisection steps at most.
 
     Returns
     -------
@@ -1078,14 +1170,29 @@ def wittrick_williams_bisect(
         The converged brackets; the frequency is ``0.5 * (lo + hi)``.
     """
     lo, hi = lo.copy(), hi.copy()
+    every = np.arange(lo.size)
+    both_j0, both_c = counts(np.concatenate([lo, hi]), np.concatenate([every, every]))
+    lo_j0, hi_j0 = both_j0[: lo.size].copy(), both_j0[lo.size :].copy()
+    lo_c, hi_c = both_c[: lo.size].copy(), both_c[lo.size :].copy()
     for _ in range(max_iter):
-        active = np.flatnonzero((hi - lo) > rtol * hi)
+        isolated = (hi_c - lo_c == 1) & (hi_j0 == lo_j0)
+        active = np.flatnonzero(((hi - lo) > rtol * hi) & ~isolated)
         if active.size == 0:
             break
         mid = 0.5 * (lo[active] + hi[active])
-        above = count(mid, active) >= target[active]
-        hi[active[above]] = mid[above]
-        lo[active[~above]] = mid[~above]
+        mj0, mc = counts(mid, active)
+        above = mc >= target[active]
+        u, d = active[above], active[~above]
+        hi[u], hi_j0[u], hi_c[u] = mid[above], mj0[above], mc[above]
+        lo[d], lo_j0[d], lo_c[d] = mid[~above], mj0[~above], mc[~above]
+    fine = np.flatnonzero((hi - lo) > rtol * hi)
+    if fine.size:
+        index = (lo_c - lo_j0)[fine]
+
+        def f(w: FloatArray, e: NDArray[np.intp]) -> FloatArray:
+            return eigenvalue(w, fine[e], index[e])
+
+        lo[fine], hi[fine] = bracketed_roots(f, lo[fine], hi[fine], rtol=rtol)
     return lo, hi
 
 
@@ -1254,7 +1361,17 @@ def natural_frequencies(
     cg = np.maximum.accumulate(count(grid))
     ks = np.arange(1, n + 1)
     hi_idx = np.searchsorted(cg, ks, side="left")
-    lo, hi = wittrick_williams_bisect(count, ks, grid[hi_idx - 1], grid[hi_idx], rtol=rt)
+
+    def counts(w: FloatArray, _: NDArray[np.intp]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        j0, s = core.counts(np.ascontiguousarray(w, dtype=np.float64), fe=fe)
+        return np.asarray(j0), np.asarray(j0 + s)
+
+    def eigenvalue(w: FloatArray, _: NDArray[np.intp], index: NDArray[np.int64]) -> FloatArray:
+        return np.asarray(core.eigenvalues(np.ascontiguousarray(w), index, fe=fe))
+
+    lo, hi = wittrick_williams_roots(
+        counts, eigenvalue, ks, grid[hi_idx - 1], grid[hi_idx], rtol=rt
+    )
     omega = 0.5 * (lo + hi)
     _warn_axial(core, float(omega.max()))
     return _shapes(robot, statics, core, omega, lo, hi, fe, rt, method, n_top)
@@ -1301,7 +1418,15 @@ def _shapes(
     src = start[moving]
     phi = vec[src, :, order[src, pos[moving]]]
     phi = phi / np.sqrt(np.einsum("ki,ij,kj->k", phi, mass, phi))[:, None]
-    e_cable, near, unresolved = _cable_energy(core, omega[moving], fe, g, phi)
+
+    def j0_of(w: FloatArray, _: NDArray[np.intp]) -> NDArray[np.int64]:
+        return np.asarray(core.counts(np.ascontiguousarray(w), fe=fe)[0])
+
+    def blocks_of(w: FloatArray, _: NDArray[np.intp]) -> FloatArray:
+        out = core.cable_blocks(np.ascontiguousarray(w), fe=fe)
+        return np.asarray(out).reshape(-1, robot.m, 3, 3)
+
+    e_cable, near, unresolved = cable_energy(j0_of, blocks_of, omega[moving], g, phi)
     shapes = np.zeros((n, dof))
     shapes[moving] = phi
     platform_share = np.zeros(n)
@@ -1337,15 +1462,34 @@ _FD_STEPS = (2.5e-7, 2.5e-8, 2.5e-9, 2.5e-10)
 cable's clamped frequency lies within 4 steps (the first: within ILL_CONDITIONED_RTOL)."""
 
 
-def _cable_energy(
-    core: Any, omega: FloatArray, fe: bool, g: FloatArray, phi: FloatArray
+def cable_energy(
+    j0: Callable[[FloatArray, NDArray[np.intp]], NDArray[np.int64]],
+    blocks: Callable[[FloatArray, NDArray[np.intp]], FloatArray],
+    omega: FloatArray,
+    g: FloatArray,
+    phi: FloatArray,
 ) -> tuple[FloatArray, NDArray[np.bool_], NDArray[np.bool_]]:
     """The cables' kinetic energy ``e_c = −Σ_i δB_iᵀ (∂K_i/∂ω²) δB_i`` of each platform shape.
 
     ``∂K_i/∂ω²`` by a central difference whose stencil holds no pole of any cable DSM: a step
     of 2.5e-7 ω, else 10, 100, 1000 times smaller, as needed (so the difference neither
     straddles a pole nor loses accuracy next to one: its relative error is at most
-    ``(step/distance)² <= 1/16``).
+    ``(step/distance)² <= 1/16``). The platform share of the mode is ``1 / (1 + e_c)``
+    (docs/dynamics.md#mode-shapes-and-labels).
+
+    Parameters
+    ----------
+    j0 : callable
+        ``j0(omega, entries)``: the clamped-cable counts ``Σ J0_i`` of the entries ``entries``
+        (indices into ``omega``) at the frequencies ``omega`` [rad/s], shape (j,).
+    blocks : callable
+        ``blocks(omega, entries)``: their world-frame cable DSM blocks, shape (j, m, 3, 3).
+    omega : numpy.ndarray, shape (k,)
+        Natural frequencies [rad/s].
+    g : numpy.ndarray, shape (m, 3, dof) or (k, m, 3, dof)
+        Attachment motion per platform motion ``G_i``, shared or per entry.
+    phi : numpy.ndarray, shape (k, dof)
+        Platform mode shapes, unit platform modal mass.
 
     Returns
     -------
@@ -1358,7 +1502,7 @@ def _cable_energy(
         A clamped frequency within 1e-9 (relative): no step was clean.
     """
     k = omega.size
-    m = g.shape[0]
+    m = g.shape[-3]
     dk = np.zeros((k, m, 3, 3))
     near = np.zeros(k, bool)
     unresolved = np.zeros(k, bool)
@@ -1367,9 +1511,7 @@ def _cable_energy(
         if todo.size == 0:
             break
         w = omega[todo]
-        j0_a, _ = core.counts(np.ascontiguousarray(w * (1 - 4 * h)), fe=fe)
-        j0_b, _ = core.counts(np.ascontiguousarray(w * (1 + 4 * h)), fe=fe)
-        dirty = j0_b != j0_a
+        dirty = j0(w * (1 + 4 * h), todo) != j0(w * (1 - 4 * h), todo)
         if step_i == 0:
             near[todo] = dirty
         if step_i == len(_FD_STEPS) - 1:
@@ -1378,11 +1520,11 @@ def _cable_energy(
         clean = todo[~dirty]
         if clean.size:
             wc = omega[clean]
-            bp = core.cable_blocks(np.ascontiguousarray(wc * (1 + h)), fe=fe).reshape(-1, m, 3, 3)
-            bm = core.cable_blocks(np.ascontiguousarray(wc * (1 - h)), fe=fe).reshape(-1, m, 3, 3)
-            dk[clean] = (bp - bm) / (wc**2 * 4 * h)[:, None, None, None]
+            diff = blocks(wc * (1 + h), clean) - blocks(wc * (1 - h), clean)
+            dk[clean] = diff / (wc**2 * 4 * h)[:, None, None, None]
         todo = todo[dirty]
-    d_b = np.einsum("mij,kj->kmi", g, phi)
+    spec = "mij" if g.ndim == 3 else "kmij"
+    d_b = np.einsum(f"{spec},kj->kmi", g, phi)
     e_cable = -np.einsum("kmi,kmij,kmj->k", d_b, dk, d_b)
     # e_c >= 0 exactly (a kinetic energy); a difference straddling a pole within 1e-9 has the
     # wrong sign but the order of magnitude of the (huge) energy next to the pole.

@@ -988,6 +988,19 @@ def plot_workspace_slice(
         vmax=vmax,
         shading="flat",
     )
+    infinite = np.isinf(sl.T)
+    if infinite.any():  # e.g. no platform mode at all: hatched, apart from failed (grey) cells
+        from matplotlib.colors import ListedColormap
+
+        ax.pcolor(
+            _edges(coords[h]),
+            _edges(coords[v]),
+            np.ma.masked_where(~infinite, np.zeros(infinite.shape)),
+            cmap=ListedColormap(["white"]),
+            hatch="xx",
+            edgecolor="0.5",
+            linewidth=0.0,
+        )
     shown = QUANTITY_UNITS.get(quantity) if unit is None else unit
     if colorbar:
         label = f"{quantity} [{shown}]" if shown else quantity

@@ -1403,6 +1403,7 @@ def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
         f"<p>{nx} × {ny} poses at z = {z:.4g} m with the pose's "
         f"orientation. Frequency maps: {_e(_status_text(res_f))}; pose-error maps: "
         f"{_e(_status_text(res_e))}. Grey cells: poses that failed (infeasible, or the "
-        "forward problem under the load did not converge).</p>"
+        "forward problem under the load did not converge); hatched cells: no mode with a "
+        "platform share above one half (the completeness bound), so no platform frequency.</p>"
         + f'<div class="figs">{"".join(figs)}</div>'
     )

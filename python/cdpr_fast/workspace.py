@@ -11,8 +11,9 @@ below the first platform (sag-static) frequency. It runs locally, or on a Dask c
 ``client=`` (chunks of poses per task, the robot sent once; identical results).
 
 The first DSM frequency of every pose of a chunk is found by the package's one
-Wittrick–Williams search, :func:`cdpr_fast.dynamics.wittrick_williams_bisect`, driving the
-batched counts of the chunk's DSMs (kept on the Rust side by the sweep), vectorised over poses.
+Wittrick–Williams search, :func:`cdpr_fast.dynamics.wittrick_williams_roots`, driving the
+batched counts of the chunk's DSMs (kept on the Rust side by the sweep), vectorised over poses;
+the first platform mode by :func:`cdpr_fast.sweep_modes.first_platform_modes`.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .catenary import report_failures
-from .dynamics import wittrick_williams_bisect
+from .dynamics import wittrick_williams_roots
 from .errors import (
     STATUS_DEGENERATE,
     STATUS_NOT_CONVERGED,
@@ -44,11 +45,12 @@ from .files import path_argument, write_whole
 from .pose import Pose, real_array
 from .robot import Robot
 from .statics import core_robot, load_of, poses_array
+from .sweep_modes import first_platform_modes
 
 __all__ = ["PoseGrid", "SweepResult", "grid", "sweep"]
 
 FloatArray = NDArray[np.float64]
-QUANTITIES = ("statics", "stiffness", "pose_error", "frequency")
+QUANTITIES = ("statics", "stiffness", "pose_error", "frequency", "platform_frequency")
 PER_CABLE = ("tensions", "tensions_spring", "unstrained_lengths", "length_difference")
 RTOL_FREQUENCY = 1e-9
 """Relative tolerance of the first DSM frequency of each pose (bisection width)."""
@@ -632,9 +634,10 @@ class SweepResult:
 def _first_dsm_frequency(core: Any, omega_sag: FloatArray, ok: NDArray[np.bool_]) -> Any:
     """First natural frequency of the DSM [rad/s] of each pose ``ok``, and its status.
 
-    Bracketed from the sag-static frequency (doubled until the count reaches 1), then bisected
-    to :data:`RTOL_FREQUENCY`; a pose whose count at zero frequency is not zero is an unstable
-    equilibrium (status degenerate), one never reaching a mode is not converged.
+    Bracketed from the sag-static frequency (doubled until the count reaches 1), then
+    narrowed to :data:`RTOL_FREQUENCY` (:func:`~cdpr_fast.dynamics.wittrick_williams_roots`);
+    a pose whose count at zero frequency is not zero is an unstable equilibrium (status
+    degenerate), one never reaching a mode is not converged.
     """
     n = omega_sag.size
     omega = np.full(n, np.nan)
@@ -660,8 +663,17 @@ def _first_dsm_frequency(core: Any, omega_sag: FloatArray, ok: NDArray[np.bool_]
     lost = below & ~unstable
     status[items[lost]] = STATUS_NOT_CONVERGED
     good = np.flatnonzero(~(unstable | lost))
-    lo, hi = wittrick_williams_bisect(
-        lambda w, e: count(w, good[e]),
+
+    def counts(w: FloatArray, e: NDArray[np.intp]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        j0, s = core.counts(items[good[e]], np.ascontiguousarray(w))
+        return np.asarray(j0), np.asarray(j0 + s)
+
+    def eigenvalue(w: FloatArray, e: NDArray[np.intp], index: NDArray[np.int64]) -> FloatArray:
+        return np.asarray(core.eigenvalues(items[good[e]], np.ascontiguousarray(w), index))
+
+    lo, hi = wittrick_williams_roots(
+        counts,
+        eigenvalue,
         np.ones(good.size, np.int64),
         np.zeros(good.size),
         hi[good],
@@ -681,6 +693,7 @@ def _run_chunk(
     threads: int | None,
 ) -> dict[str, Any]:
     """Sweep one chunk of poses (locally or on a Dask worker): plain arrays, frequencies in Hz."""
+    platform = flags["platform_frequency"]
     core = _core.workspace_sweep(
         core_robot(robot),
         np.require(poses, np.float64, ["C", "A"]),
@@ -688,7 +701,9 @@ def _run_chunk(
         added_mass,
         parallel=parallel,
         threads=threads,
-        **flags,
+        stiffness=flags["stiffness"],
+        pose_error=flags["pose_error"],
+        frequency=flags["frequency"] or platform,
     )
     out = dict(core.columns())
     freq_status = out.pop("frequency_status")
@@ -714,12 +729,26 @@ def _run_chunk(
                 else f"no mode found below {2**MAX_DOUBLINGS} x the sag-static frequency"
             )
     hz = 0.5 / np.pi
-    out["first_frequency_dsm"] = omega_dsm * hz
-    out["first_frequency_spring"] = omega_spring * hz
-    out["first_frequency_sag_static"] = omega_sag * hz
-    out["clamped_cable_modes_below_sag_static"] = cable_modes
+    if platform:
+        ok = np.isfinite(omega_sag)
+        omega_p, near, p_status, p_messages = first_platform_modes(
+            core, omega_sag, ok, rtol=RTOL_FREQUENCY
+        )
+        status, messages = out["status"], out["messages"]
+        for k in np.flatnonzero((p_status != STATUS_OK) & (status == STATUS_OK)):
+            status[k] = p_status[k]
+            messages[k] = p_messages[k]
+        out["first_platform_frequency_dsm"] = omega_p * hz
+        out["cable_modes_near_first_platform_mode"] = near
+        # Where no DSM was built, the frequencies' status says why (as frequency_status).
+        out["platform_frequency_status"] = np.where(ok, p_status, freq_status).astype(np.float64)
+    if flags["frequency"]:
+        out["first_frequency_dsm"] = omega_dsm * hz
+        out["first_frequency_spring"] = omega_spring * hz
+        out["first_frequency_sag_static"] = omega_sag * hz
+        out["clamped_cable_modes_below_sag_static"] = cable_modes
+        out["frequency_status"] = freq_status.astype(np.float64)
     out["pose_error_status"] = out["pose_error_status"].astype(np.float64)
-    out["frequency_status"] = freq_status.astype(np.float64)
     return out
 
 
@@ -838,7 +867,7 @@ def sweep(
         added, wrench = 0.1 * robot.platform.mass, np.zeros(6)
     else:
         added, wrench = load_of(robot, load, "load")
-    flags = {q: q in quantities for q in ("stiffness", "pose_error", "frequency")}
+    flags = {q: q in quantities for q in QUANTITIES[1:]}
     n = p.shape[0]
     bounds = [(a, min(a + chunk, n)) for a in range(0, n, chunk)] or [(0, 0)]
     parts: list[dict[str, Any]] = []

@@ -17,7 +17,7 @@ use crate::parallel::map_indexed;
 use crate::platform::{assemble, geometric_stiffness, platform_mass};
 use crate::robot::Robot;
 use crate::state::{gravity_of, CableStatics, Statics};
-use nalgebra::{ComplexField, DMatrix, Matrix3, Vector3};
+use nalgebra::{ComplexField, DMatrix, Matrix3, Matrix6, Vector3};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -704,6 +704,32 @@ impl DsmModel {
         .unzip())
     }
 
+    /// The `index[k]`-th smallest eigenvalue (0-based) of the undamped robot DSM (analytic, or
+    /// the FE chains' when `fe`) at `omegas[k]` [rad/s]: the function the root refinement of
+    /// an isolated bracket converges on (docs/dynamics.md#wittrick-williams).
+    ///
+    /// # Errors
+    /// As [`DsmModel::counts`], arrays of different lengths, or an index outside `0..dof`.
+    pub fn eigenvalues(
+        &self,
+        omegas: &[f64],
+        index: &[i64],
+        fe: bool,
+        parallel: bool,
+    ) -> Result<Vec<f64>, CdprError> {
+        crate::batch::check_len("index", index.len(), omegas.len())?;
+        check_frequencies(omegas)?;
+        check_eigenvalue_index(index, self.dsm.dof())?;
+        let chains = self.chains(fe)?;
+        map_indexed(omegas.len(), parallel, |k| {
+            let m = match chains {
+                Some(ch) => self.dsm.fe_matrix(ch, omegas[k]).0,
+                None => self.dsm.matrix(omegas[k]),
+            };
+            sorted_eigenvalue(&m, usize::try_from(index[k]).unwrap_or(0)).unwrap_or(f64::NAN)
+        })
+    }
+
     /// World-frame undamped 3×3 cable blocks at each frequency, `(n, m, 3, 3)` row-major
     /// (analytic DSM, or the condensed FE chains when `fe`).
     ///
@@ -751,6 +777,46 @@ impl DsmModel {
         let mut out = Vec::new();
         push_row_major(&mut out, &self.dsm.mass);
         out
+    }
+}
+
+/// The `index`-th smallest eigenvalue (0-based) of the symmetric part of a 3×3 or 6×6 `a`
+/// (fixed-size eigensolvers; `None` for another size or an index out of range).
+#[must_use]
+pub fn sorted_eigenvalue(a: &DMatrix<f64>, index: usize) -> Option<f64> {
+    let sym = (a + a.transpose()) * 0.5;
+    let mut lam: Vec<f64> = match a.nrows() {
+        6 if a.ncols() == 6 => Matrix6::from_iterator(sym.iter().copied())
+            .symmetric_eigenvalues()
+            .iter()
+            .copied()
+            .collect(),
+        3 if a.ncols() == 3 => Matrix3::from_iterator(sym.iter().copied())
+            .symmetric_eigenvalues()
+            .iter()
+            .copied()
+            .collect(),
+        _ => return None,
+    };
+    lam.sort_by(f64::total_cmp);
+    lam.get(index).copied()
+}
+
+/// Check eigenvalue indices against the platform's degrees of freedom.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] naming `index` for an index outside `0..dof`.
+pub fn check_eigenvalue_index(index: &[i64], dof: usize) -> Result<(), CdprError> {
+    match index
+        .iter()
+        .find(|&&i| usize::try_from(i).map_or(true, |i| i >= dof))
+    {
+        Some(&bad) => Err(CdprError::invalid(
+            "index",
+            bad as f64,
+            "an eigenvalue index outside 0..dof",
+        )),
+        None => Ok(()),
     }
 }
 
@@ -882,6 +948,31 @@ mod tests {
             lambda2,
             mass: m,
         }
+    }
+
+    #[test]
+    fn sorted_eigenvalue_of_a_rotated_diagonal_matrix() {
+        // Q diag(3, -1, 2, 5, -4, 0.5) Qᵀ with Q a rotation: sorted -4, -1, 0.5, 2, 3, 5.
+        let d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
+            3.0, -1.0, 2.0, 5.0, -4.0, 0.5,
+        ]));
+        let q = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1).into_inner();
+        let mut rot = DMatrix::<f64>::identity(6, 6);
+        rot.view_mut((0, 0), (3, 3)).copy_from(&q);
+        rot.view_mut((3, 3), (3, 3)).copy_from(&q.transpose());
+        let a = &rot * d * rot.transpose();
+        let expected = [-4.0, -1.0, 0.5, 2.0, 3.0, 5.0];
+        for (i, e) in expected.iter().enumerate() {
+            // Eigenvalues of a well-conditioned 6×6 to a few ulps of the largest.
+            assert!((sorted_eigenvalue(&a, i).unwrap() - e).abs() < 1e-13);
+        }
+        assert_eq!(sorted_eigenvalue(&a, 6), None);
+        assert_eq!(sorted_eigenvalue(&DMatrix::zeros(4, 4), 0), None);
+        let a3 = DMatrix::from_row_slice(3, 3, &[2.0, 1.0, 0.0, 1.0, 2.0, 0.0, 0.0, 0.0, -1.0]);
+        assert!((sorted_eigenvalue(&a3, 1).unwrap() - 1.0).abs() < 1e-14);
+        assert!(check_eigenvalue_index(&[0, 5], 6).is_ok());
+        assert!(check_eigenvalue_index(&[6], 6).is_err());
+        assert!(check_eigenvalue_index(&[-1], 3).is_err());
     }
 
     /// Δ_s/ω̄³ = cos(ω̄/2) + λ² f(ω̄)/ω̄³, entire in ω̄: its zeros are the symmetric modes.

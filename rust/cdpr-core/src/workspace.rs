@@ -9,8 +9,10 @@
 //! over poses.
 
 use crate::batch::rows;
-use crate::dsm::{check_frequencies, CountColumns, RobotDsm};
-use crate::error::{CdprError, Status};
+use crate::dsm::{
+    check_eigenvalue_index, check_frequencies, sorted_eigenvalue, CountColumns, RobotDsm,
+};
+use crate::error::{try_with_capacity, CdprError, Status};
 use crate::parallel::map_indexed;
 use crate::platform::platform_mass;
 use crate::robot::{Pose, Robot};
@@ -358,22 +360,16 @@ pub fn sweep(
 }
 
 impl Sweep {
-    /// Wittrick–Williams counts `(Σ J0, s{K_R})` of pose `items[k]` at `omegas[k]` [rad/s]
-    /// (docs/dynamics.md#wittrick-williams): the batch the frequency search drives.
-    ///
-    /// # Errors
-    /// [`CdprError::InvalidInput`] for arrays of different lengths, a pose index out of range
-    /// or without a DSM (failed, or frequencies not asked for), or a negative or non-finite
-    /// frequency.
-    pub fn counts(
-        &self,
-        items: &[i64],
-        omegas: &[f64],
-        parallel: bool,
-    ) -> Result<CountColumns, CdprError> {
+    /// The DSM of each pose `items[k]`, for evaluations at `omegas[k]` (checked).
+    fn checked(&self, items: &[i64], omegas: &[f64]) -> Result<Vec<&RobotDsm>, CdprError> {
         crate::batch::check_len("omegas", omegas.len(), items.len())?;
         check_frequencies(omegas)?;
-        let dsms = items
+        self.dsms_of(items)
+    }
+
+    /// The DSM of each pose `items[k]`.
+    fn dsms_of(&self, items: &[i64]) -> Result<Vec<&RobotDsm>, CdprError> {
+        items
             .iter()
             .map(
                 |&k| match usize::try_from(k).ok().and_then(|k| self.dsms.get(k)) {
@@ -385,8 +381,138 @@ impl Sweep {
                     )),
                 },
             )
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect()
+    }
+
+    /// Platform degrees of freedom and cables of the swept robot (3 and 0 for an empty sweep).
+    #[must_use]
+    pub fn dimensions(&self) -> (usize, usize) {
+        self.dsms
+            .iter()
+            .flatten()
+            .next()
+            .map_or((3, 0), |d| (d.dof(), d.cables.len()))
+    }
+
+    /// Wittrick–Williams counts `(Σ J0, s{K_R})` of pose `items[k]` at `omegas[k]` [rad/s]
+    /// (docs/dynamics.md#wittrick-williams): the batch the frequency search drives.
+    ///
+    /// # Errors
+    /// [`CdprError::InvalidInput`] for arrays of different lengths, a pose index out of range
+    /// or without a DSM (failed, or frequencies were not asked for), or a negative or non-finite
+    /// frequency.
+    pub fn counts(
+        &self,
+        items: &[i64],
+        omegas: &[f64],
+        parallel: bool,
+    ) -> Result<CountColumns, CdprError> {
+        let dsms = self.checked(items, omegas)?;
         let pairs = map_indexed(items.len(), parallel, |k| dsms[k].count(omegas[k]))?;
         Ok(CountColumns::from_pairs(&pairs))
+    }
+
+    /// Undamped robot DSM (symmetrised) of pose `items[k]` at `omegas[k]` [rad/s],
+    /// `(k, dof, dof)` row-major: the mode shapes of the platform-mode search.
+    ///
+    /// # Errors
+    /// As [`Sweep::counts`].
+    pub fn undamped(
+        &self,
+        items: &[i64],
+        omegas: &[f64],
+        parallel: bool,
+    ) -> Result<Vec<f64>, CdprError> {
+        let dsms = self.checked(items, omegas)?;
+        let (dof, _) = self.dimensions();
+        let mut out = try_with_capacity("items", items.len().checked_mul(dof * dof))?;
+        let ms = map_indexed(items.len(), parallel, |k| {
+            let m = dsms[k].matrix(omegas[k]);
+            (&m + m.transpose()) * 0.5
+        })?;
+        for m in &ms {
+            for i in 0..m.nrows() {
+                out.extend(m.row(i).iter().copied());
+            }
+        }
+        Ok(out)
+    }
+
+    /// The `index[k]`-th smallest eigenvalue (0-based) of the undamped robot DSM of pose
+    /// `items[k]` at `omegas[k]` [rad/s]: in a bracket holding one natural frequency and no
+    /// cable pole, with `index` the negative count at its bottom, a continuous decreasing
+    /// function with one zero, at the natural frequency (docs/dynamics.md#wittrick-williams).
+    ///
+    /// # Errors
+    /// As [`Sweep::counts`], and an `index` outside `0..dof`.
+    pub fn eigenvalues(
+        &self,
+        items: &[i64],
+        omegas: &[f64],
+        index: &[i64],
+        parallel: bool,
+    ) -> Result<Vec<f64>, CdprError> {
+        crate::batch::check_len("index", index.len(), items.len())?;
+        let dsms = self.checked(items, omegas)?;
+        let (dof, _) = self.dimensions();
+        check_eigenvalue_index(index, dof)?;
+        map_indexed(items.len(), parallel, |k| {
+            let m = dsms[k].matrix(omegas[k]);
+            sorted_eigenvalue(&m, usize::try_from(index[k]).unwrap_or(0)).unwrap_or(f64::NAN)
+        })
+    }
+
+    /// World-frame undamped 3×3 cable blocks of pose `items[k]` at `omegas[k]` [rad/s],
+    /// `(k, m, 3, 3)` row-major: the cables' kinetic energy of a mode.
+    ///
+    /// # Errors
+    /// As [`Sweep::counts`].
+    pub fn cable_blocks(
+        &self,
+        items: &[i64],
+        omegas: &[f64],
+        parallel: bool,
+    ) -> Result<Vec<f64>, CdprError> {
+        let dsms = self.checked(items, omegas)?;
+        let (_, m) = self.dimensions();
+        let mut out = try_with_capacity("items", items.len().checked_mul(m * 9))?;
+        let blocks = map_indexed(items.len(), parallel, |k| {
+            let d = dsms[k];
+            d.cables
+                .iter()
+                .flat_map(|c| {
+                    c.world(&c.local(omegas[k]))
+                        .transpose()
+                        .iter()
+                        .copied()
+                        .collect::<Vec<_>>()
+                })
+                .collect::<Vec<f64>>()
+        })?;
+        for b in &blocks {
+            out.extend_from_slice(b);
+        }
+        Ok(out)
+    }
+
+    /// Platform mass matrix about the reference point [kg, kg m, kg m²] and the cables' lever
+    /// arms `r_i` [m] of each pose `items[k]`: `(k, dof, dof)` and `(k, m, 3)` row-major.
+    ///
+    /// # Errors
+    /// As [`Sweep::counts`].
+    pub fn platform(&self, items: &[i64]) -> Result<(Vec<f64>, Vec<f64>), CdprError> {
+        let dsms = self.dsms_of(items)?;
+        let (dof, m) = self.dimensions();
+        let mut mass = try_with_capacity("items", items.len().checked_mul(dof * dof))?;
+        let mut levers = try_with_capacity("items", items.len().checked_mul(m * 3))?;
+        for d in dsms {
+            for i in 0..dof {
+                mass.extend(d.mass.row(i).iter().copied());
+            }
+            for r in &d.levers {
+                levers.extend(r.iter().copied());
+            }
+        }
+        Ok((mass, levers))
     }
 }

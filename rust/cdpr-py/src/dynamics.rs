@@ -106,6 +106,27 @@ impl PyDsm {
         output(py, out, &[w.len(), n, n])
     }
 
+    /// The `index[k]`-th smallest eigenvalue of the undamped robot DSM at `omegas[k]`, `(n,)`.
+    #[pyo3(signature = (omegas, index, *, fe=false, parallel=true))]
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        omegas: PyReadonlyArray1<'py, f64>,
+        index: PyReadonlyArray1<'py, i64>,
+        fe: bool,
+        parallel: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let w = Input::new("omegas", &omegas, &[None])?;
+        let w = w.slice()?;
+        let index = Input::new("index", &index, &[Some(w.len())])?;
+        let index = index.slice()?;
+        let out = run(py, None, fe || w.len() >= LONG_CHEAP, || {
+            self.inner.eigenvalues(w, index, fe, parallel)
+        })?
+        .map_err(CoreError)?;
+        output(py, out, &[w.len()])
+    }
+
     /// Damped (complex) robot DSM at many frequencies, `(n, dof, dof)`; with `inverse=True`
     /// the receptance `K_R⁻¹` instead (NaN where singular).
     #[pyo3(signature = (omegas, *, loss_factor=0.0, damp_tension=false, viscous=0.0,

@@ -8,15 +8,34 @@ use crate::{run, LONG_CHEAP};
 use cdpr_core::state::Load;
 use cdpr_core::workspace::{sweep, Sweep, SweepOptions};
 use nalgebra::Vector6;
-use numpy::{PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArrayDyn, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+
+/// Two arrays returned together.
+type ArrayPair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
 
 /// A finished sweep, kept on the Rust side: its columns, and each pose's DSM for the search of
 /// the first DSM frequency.
 #[pyclass(frozen, name = "SweepCore", module = "cdpr_fast._core")]
 pub struct PySweep {
     inner: Sweep,
+}
+
+/// Run `f` on the pose indices and frequencies of a per-item call (shape-checked views; the
+/// GIL released, and Ctrl-C polled for long batches).
+fn per_item<T: Send>(
+    py: Python<'_>,
+    items: &PyReadonlyArray1<'_, i64>,
+    omegas: &PyReadonlyArray1<'_, f64>,
+    f: impl FnOnce(&[i64], &[f64]) -> Result<T, cdpr_core::error::CdprError> + Send,
+) -> PyResult<(T, usize)> {
+    let items = Input::new("items", items, &[None])?;
+    let items = items.slice()?;
+    let w = Input::new("omegas", omegas, &[Some(items.len())])?;
+    let w = w.slice()?;
+    let out = run(py, None, items.len() >= LONG_CHEAP, || f(items, w))?.map_err(CoreError)?;
+    Ok((out, items.len()))
 }
 
 #[pymethods]
@@ -79,15 +98,77 @@ impl PySweep {
         omegas: PyReadonlyArray1<'py, f64>,
         parallel: bool,
     ) -> PyResult<CountArrays<'py>> {
+        let (counts, _) = per_item(py, &items, &omegas, |i, w| {
+            self.inner.counts(i, w, parallel)
+        })?;
+        count_arrays(py, counts)
+    }
+
+    /// Undamped robot DSM (symmetrised) of pose `items[k]` at `omegas[k]`, `(k, dof, dof)`.
+    #[pyo3(signature = (items, omegas, *, parallel=true))]
+    fn undamped<'py>(
+        &self,
+        py: Python<'py>,
+        items: PyReadonlyArray1<'py, i64>,
+        omegas: PyReadonlyArray1<'py, f64>,
+        parallel: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let (out, n) = per_item(py, &items, &omegas, |i, w| {
+            self.inner.undamped(i, w, parallel)
+        })?;
+        let (dof, _) = self.inner.dimensions();
+        output(py, out, &[n, dof, dof])
+    }
+
+    /// The `index[k]`-th smallest eigenvalue of the undamped robot DSM of pose `items[k]` at
+    /// `omegas[k]`, `(k,)`.
+    #[pyo3(signature = (items, omegas, index, *, parallel=true))]
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        items: PyReadonlyArray1<'py, i64>,
+        omegas: PyReadonlyArray1<'py, f64>,
+        index: PyReadonlyArray1<'py, i64>,
+        parallel: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let index = Input::new("index", &index, &[None])?;
+        let index = index.slice()?;
+        let (out, n) = per_item(py, &items, &omegas, |i, w| {
+            self.inner.eigenvalues(i, w, index, parallel)
+        })?;
+        output(py, out, &[n])
+    }
+
+    /// World-frame cable blocks of pose `items[k]` at `omegas[k]`, `(k, m, 3, 3)`.
+    #[pyo3(signature = (items, omegas, *, parallel=true))]
+    fn cable_blocks<'py>(
+        &self,
+        py: Python<'py>,
+        items: PyReadonlyArray1<'py, i64>,
+        omegas: PyReadonlyArray1<'py, f64>,
+        parallel: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let (out, n) = per_item(py, &items, &omegas, |i, w| {
+            self.inner.cable_blocks(i, w, parallel)
+        })?;
+        let (_, m) = self.inner.dimensions();
+        output(py, out, &[n, m, 3, 3])
+    }
+
+    /// Platform mass matrices `(k, dof, dof)` and cable lever arms `(k, m, 3)` [m] of the poses.
+    fn platform<'py>(
+        &self,
+        py: Python<'py>,
+        items: PyReadonlyArray1<'py, i64>,
+    ) -> PyResult<ArrayPair<'py>> {
         let items = Input::new("items", &items, &[None])?;
         let items = items.slice()?;
-        let w = Input::new("omegas", &omegas, &[Some(items.len())])?;
-        let w = w.slice()?;
-        let counts = run(py, None, items.len() >= LONG_CHEAP, || {
-            self.inner.counts(items, w, parallel)
-        })?
-        .map_err(CoreError)?;
-        count_arrays(py, counts)
+        let (mass, levers) = self.inner.platform(items).map_err(CoreError)?;
+        let (dof, m) = self.inner.dimensions();
+        Ok((
+            output(py, mass, &[items.len(), dof, dof])?,
+            output(py, levers, &[items.len(), m, 3])?,
+        ))
     }
 }
 
