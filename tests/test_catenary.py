@@ -17,7 +17,7 @@ from cdpr_fast.errors import (
     InvalidInputWarning,
     SlackCableError,
 )
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 G = 9.81
@@ -356,8 +356,7 @@ forces = st.tuples(
 def test_property_round_trip_and_positive_definite_flexibility(case):
     tau, ang, l0, w, ea = case
     fx, fz = tau * np.cos(ang), tau * np.sin(ang)
-    if max(tau, np.hypot(fx, fz - w * l0)) / ea > 0.05:
-        return  # beyond the elastic range of cables
+    assume(max(tau, np.hypot(fx, fz - w * l0)) / ea <= 0.05)  # the elastic range of cables
     x, z = cat.endpoint(fx, fz, l0, w, ea)
     c, _ = cat.flexibility(fx, fz, l0, w, ea)
     assert np.all(np.linalg.eigvalsh(c) > 0)

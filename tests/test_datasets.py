@@ -17,20 +17,18 @@ import warnings
 from pathlib import Path
 from typing import Any
 
+import cdpr_fast
 import numpy as np
 import pytest
-
-xr = pytest.importorskip("xarray")
-
-import cdpr_fast  # noqa: E402
-from cdpr_fast import datasets as DS  # noqa: E402
-from cdpr_fast import dynamics as D  # noqa: E402
-from cdpr_fast import statics as S  # noqa: E402
-from cdpr_fast import workspace as W  # noqa: E402
-from cdpr_fast.cli import main  # noqa: E402
-from cdpr_fast.errors import CdprError, InvalidInputError  # noqa: E402
-from cdpr_fast.pose import Pose  # noqa: E402
-from cdpr_fast.robot import Robot  # noqa: E402
+import xarray as xr  # a test dependency (pyproject.toml [test]): missing, the run fails
+from cdpr_fast import datasets as DS
+from cdpr_fast import dynamics as D
+from cdpr_fast import statics as S
+from cdpr_fast import workspace as W
+from cdpr_fast.cli import main
+from cdpr_fast.errors import CdprError, InvalidInputError
+from cdpr_fast.pose import Pose
+from cdpr_fast.robot import Robot
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 KINDS = (

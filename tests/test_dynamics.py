@@ -12,6 +12,7 @@ from cdpr_fast import dynamics as D
 from cdpr_fast import statics as S
 from cdpr_fast.errors import InvalidInputError, ModelValidityWarning
 from cdpr_fast.robot import Cable, Platform, Robot
+from oracles.dsm_numpy import NumpyDsm
 
 NAMES = ("r8", "cogiro", "fc8", "camera4")
 
@@ -69,13 +70,12 @@ def test_wittrick_williams_count_is_monotone_and_matches_the_modes(robots, home_
     j0, s = core.counts(w)
     j = j0 + s
     assert j[0] == 0 and (np.diff(j) >= 0).all()
-    modes = D.natural_frequencies(robot, st, fmax=12.0)
-    assert modes.frequencies.size == j[-1]
-    # Between consecutive modes the count equals the number of modes below.
-    for f in modes.frequencies:
-        below = int((modes.frequencies < f * (1 - 1e-8)).sum())
-        jj0, ss = core.counts(np.array([2 * np.pi * f * (1 - 1e-8)]))
-        assert int(jj0[0] + ss[0]) == below
+    # The count itself against one that shares none of its code: the negative eigenvalues of
+    # the NumPy oracle's K_R(ω) plus its closed-form clamped-cable counts (integers: exactly).
+    # The modes it brackets are checked against a dense FE model's eigenvalues in
+    # tests/test_dynamics_truths.py.
+    ref = NumpyDsm(robot, st)
+    np.testing.assert_array_equal(j, np.add(*ref.counts(w)))
 
 
 @pytest.mark.parametrize("name", ["r8", "cogiro"])
@@ -175,10 +175,15 @@ def test_repeated_frequencies_of_a_symmetric_robot_come_with_their_multiplicity(
     modes = D.natural_frequencies(square, st, n_modes=12)
     assert (modes.multiplicity >= 2).any()
     assert len(modes.labels) == modes.frequencies.size == 12
+    # a group's frequencies coincide to the search tolerance, and its neighbours do not: each
+    # frequency of multiplicity 2 has exactly one partner (another mode, not itself) within
+    # 1e-9 (bisection to 1e-10; measured 0 for the lateral pair, ~1e-11 for cable pairs) and
+    # none within 1e-9 of the next distinct frequency
+    f = modes.frequencies
     for k in np.flatnonzero(modes.multiplicity == 2):
-        # a group's frequencies coincide to the search tolerance
-        grp = modes.frequencies[modes.multiplicity == 2]
-        assert np.min(np.abs(grp - modes.frequencies[k])) <= 1e-9 * modes.frequencies[k]
+        others = np.delete(f, k)
+        close = np.abs(others - f[k]) <= 1e-9 * f[k]
+        assert close.sum() == 1, (k, f)
     # the count jumps by the multiplicity across each repeated frequency
     core = D.dsm_core(square, st)
     f2 = float(modes.frequencies[np.flatnonzero(modes.multiplicity == 2)[0]])
@@ -198,9 +203,30 @@ def test_frf_peaks_sit_on_the_natural_frequencies(robots, home_statics):
     peaks = f[1:-1][(mag[1:-1] > mag[:-2]) & (mag[1:-1] > mag[2:])]
     for fn in platform:
         assert np.min(np.abs(peaks - fn)) <= 2e-3 * fn
-    np.testing.assert_allclose(
-        frf.accelerance, -((2 * np.pi * f) ** 2)[:, None, None] * frf.receptance
-    )
+
+
+def test_receptance_of_massless_cables_is_the_spring_mass_inverse(robots):
+    """ρ → 0, undamped: ``H = (K − ω² M)⁻¹`` with K from the static spring-geometric model and
+    M from the mass matrix, and the accelerance ``−ω² H`` tends to ``M⁻¹`` far above the
+    modes (the platform's inertia alone: Newton's law)."""
+    robot = robots["r8"].with_cable_properties(linear_density=1e-9)
+    st = S.inverse_statics(robot, robot.home_pose)
+    k = S.stiffness_matrix(robot, st)
+    m = D.mass_matrix(robot, st)
+    f = np.array([0.3, 1.0, 5.0, 11.0])
+    frf = D.frequency_response(robot, st, f, damping=0.0)
+    w2 = (2 * np.pi * f) ** 2
+    # Compared as stiffness (H⁻¹), so that closeness to a mode does not amplify the
+    # difference: the catenary stiffness of w ~ 1e-8 N/m cables is the spring-geometric one
+    # with EA/L0 where the DSM has EA/L_e, a difference of the strain (2e-4).
+    strain = float((st.tensions / robot.axial_stiffness).max())
+    dyn = k[None] - w2[:, None, None] * m[None]
+    err = np.abs(np.linalg.inv(frf.receptance) - dyn).max() / np.abs(k).max()
+    assert err <= 3 * strain, (err, strain)
+    high = D.frequency_response(robot, st, [2000.0], damping=0.0)
+    # ω² M dominates K by (2000 / 16)² ~ 1.6e4: measured 1.7e-4 relative to |M⁻¹|.
+    inv_m = np.linalg.inv(m)
+    assert np.abs(high.accelerance[0].real - inv_m).max() <= 1e-3 * np.abs(inv_m).max()
 
 
 def test_spring_models_have_only_platform_modes(robots, home_statics):
@@ -262,4 +288,7 @@ def test_log_determinant_dips_at_the_natural_frequencies(robots, home_statics):
     k = D.dynamic_stiffness(robot, st, w[:1])[0]
     sign, ref = np.linalg.slogdet(k)
     assert logabs[0] == pytest.approx(ref, rel=1e-10)
-    assert abs(phase[0] - np.angle(sign)) < 1e-9 or abs(abs(phase[0]) - np.pi) < 1e-9
+    # A real determinant: phase 0 when positive, ±π when negative (−π and π are one angle),
+    # its sign from numpy's LU here, not from the core.
+    assert sign in (-1.0, 1.0)
+    assert abs(abs(phase[0]) - (0.0 if sign > 0 else np.pi)) < 1e-12

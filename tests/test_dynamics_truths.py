@@ -158,7 +158,7 @@ def test_end_mass_on_a_taut_string_energy_shares(heavy):
     # ≤ (step/distance)² ~ 1e-12 away from poles, plus rounding over the step); measured
     # 2.6e-9.
     np.testing.assert_allclose(got, np.repeat(share, 2), rtol=3e-8, atol=0)
-    # Labels are the share on either side of one half (measured shares 0.23, 0.88, 0.96, 0.98).
+    # Labels are the share on either side of one half (measured 0.05, 0.97, 0.99, 0.996).
     assert [lab for lab in np.asarray(modes.labels)[lateral][: 2 * omega.size]] == [
         "cable" if s > 0.5 else "platform" for s in np.repeat(share, 2)
     ]

@@ -314,7 +314,7 @@ def test_on_grid_unknown_name_lists_the_names() -> None:
 @pytest.mark.parametrize("suffix", [".npz", ".nc"])
 def test_round_trip_keeps_everything(tmp_path: Path, suffix: str) -> None:
     if suffix == ".nc":
-        pytest.importorskip("xarray")
+        import xarray  # noqa: F401  (a test dependency: missing, the run fails)
     res = small_result()
     path = res.save(tmp_path / f"r{suffix}")
     assert_same(W.SweepResult.load_file(path), res)  # .nc: messages were dropped
@@ -334,7 +334,7 @@ def test_round_trip_keeps_everything(tmp_path: Path, suffix: str) -> None:
 @pytest.mark.parametrize("suffix", [".npz", ".nc"])
 def test_save_refuses_to_overwrite(tmp_path: Path, suffix: str) -> None:
     if suffix == ".nc":
-        pytest.importorskip("xarray")
+        import xarray  # noqa: F401  (a test dependency: missing, the run fails)
     res = small_result()
     path = tmp_path / f"r{suffix}"
     path.write_bytes(b"precious")

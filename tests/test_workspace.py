@@ -41,8 +41,9 @@ def test_sweep_matches_the_single_pose_api(r8_sweep, r8):
         np.linalg.eigvalsh(kc[:3, :3]).min(), rel=1e-10
     )
     pe = S.pose_error(r8, res.poses[k], [0.1 * r8.platform.mass])
+    # The same forward solve from the same start: measured 2e-16 (rounding of the norm).
     assert res.data["pose_error_catenary"][k] == pytest.approx(
-        np.linalg.norm(pe.position_error[0]), rel=1e-6
+        np.linalg.norm(pe.position_error[0]), rel=1e-14
     )
 
 
@@ -76,7 +77,8 @@ def test_npz_and_netcdf_round_trip(r8_sweep, tmp_path):
     assert back.grid_shape == res.grid_shape and back.cable_names == res.cable_names
     for key, v in res.data.items():
         np.testing.assert_array_equal(back.data[key], v)
-    pytest.importorskip("xarray")
+    import xarray  # noqa: F401  (a test dependency: missing, the run fails)
+
     ds = res.to_xarray()
     assert ds["tensions"].dims == ("x", "y", "z", "cable")
     back = W.SweepResult.load_file(res.save(tmp_path / "r8.nc"))
@@ -92,7 +94,8 @@ def test_npz_and_netcdf_round_trip(r8_sweep, tmp_path):
 
 
 def test_dask_local_cluster_equals_local_run(r8_sweep, r8):
-    distributed = pytest.importorskip("distributed")
+    import distributed  # a test dependency (pyproject.toml [test]): missing, the run fails
+
     g, res = r8_sweep
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
