@@ -109,6 +109,10 @@ SAME_PROBLEM_POSES = [
     ("cogiro", [0.0, 0.0, 2.0, 0.0, 0.0, 0.0]),
     ("cogiro", [-0.655, -2.533, 2.964, -0.043, 0.036, 0.033]),
     ("cogiro", [2.324, -1.04, 3.598, -0.012, 0.021, -0.016]),
+    # FC8, fully constrained (its optimum is set by tension_min = 10 N on the lower cables, not
+    # by the weight alone): measured 1.1e-14 in the objective, 7.5e-14 in the tensions.
+    ("fc8", [0.0, 0.0, 2.0, 0.0, 0.0, 0.0]),
+    ("fc8", [0.3, -0.2, 1.8, 0.05, -0.03, 0.08]),
 ]
 
 # R8 poses where the core raises a cable's tension_min (1 N) to 1.05 x its knee tension.
