@@ -109,8 +109,8 @@ SAME_PROBLEM_POSES = [
     ("cogiro", [0.0, 0.0, 2.0, 0.0, 0.0, 0.0]),
     ("cogiro", [-0.655, -2.533, 2.964, -0.043, 0.036, 0.033]),
     ("cogiro", [2.324, -1.04, 3.598, -0.012, 0.021, -0.016]),
-    # FC8, fully constrained (its optimum is set by tension_min = 10 N on the lower cables, not
-    # by the weight alone): measured 1.1e-14 in the objective, 7.5e-14 in the tensions.
+    # FC8, fully constrained: two cables on tension_min = 10 N at each pose (active bounds,
+    # not raised to a knee); measured 1.1e-14 in the objective, 7.5e-14 in the tensions.
     ("fc8", [0.0, 0.0, 2.0, 0.0, 0.0, 0.0]),
     ("fc8", [0.3, -0.2, 1.8, 0.05, -0.03, 0.08]),
 ]
