@@ -440,13 +440,6 @@ def test_dsm_energy_shares_and_shapes_match_the_dense_fe_nodes(name, robots, hom
         assert mac >= 0.99, (k, mac)  # measured ≥ 0.9999
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="method='fe' energy shares come from a central difference of the FE chain's condensed "
-    "blocks (step 2.5e-7 ω) that rounding swamps: CoGiRo's first platform mode gets a platform "
-    "share 0.839 at 30 elements (0.982 at 10, 0.912 at 20) where the chain's own eigenvector "
-    "gives 0.928 (steps of 1e-3..1e-5 ω give 0.927-0.928)",
-)
 def test_fe_method_energy_shares_match_the_dense_fe_nodes(robots, home_statics, dense):
     robot, st = robots["cogiro"], home_statics["cogiro"]
     fe, _, vec = dense["cogiro"]

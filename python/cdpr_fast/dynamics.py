@@ -1426,7 +1426,9 @@ def _shapes(
         out = core.cable_blocks(np.ascontiguousarray(w), fe=fe)
         return np.asarray(out).reshape(-1, robot.m, 3, 3)
 
-    e_cable, near, unresolved = cable_energy(j0_of, blocks_of, omega[moving], g, phi)
+    e_cable, near, unresolved = cable_energy(
+        j0_of, blocks_of, omega[moving], g, phi, steps=_FE_FD_STEPS if fe else _FD_STEPS
+    )
     shapes = np.zeros((n, dof))
     shapes[moving] = phi
     platform_share = np.zeros(n)
@@ -1460,6 +1462,10 @@ def _shapes(
 _FD_STEPS = (2.5e-7, 2.5e-8, 2.5e-9, 2.5e-10)
 """Relative steps of the central difference of the cable DSMs in ω²; a step is used when no
 cable's clamped frequency lies within 4 steps (the first: within ILL_CONDITIONED_RTOL)."""
+_FE_FD_STEPS = (1e-5, 1e-6, 1e-7, 1e-8)
+"""The steps for the FE chains' condensed blocks, whose rounding error (about 1e-9 of the block,
+from the condensation's cancellation) swamps a step of 2.5e-7: on CoGiRo's first platform mode at
+30 elements the share is 0.899 with it, 0.930 with 1e-5 (the chain's eigenvector: 0.928)."""
 
 
 def cable_energy(
@@ -1468,6 +1474,8 @@ def cable_energy(
     omega: FloatArray,
     g: FloatArray,
     phi: FloatArray,
+    *,
+    steps: tuple[float, ...] = _FD_STEPS,
 ) -> tuple[FloatArray, NDArray[np.bool_], NDArray[np.bool_]]:
     """The cables' kinetic energy ``e_c = −Σ_i δB_iᵀ (∂K_i/∂ω²) δB_i`` of each platform shape.
 
@@ -1490,6 +1498,8 @@ def cable_energy(
         Attachment motion per platform motion ``G_i``, shared or per entry.
     phi : numpy.ndarray, shape (k, dof)
         Platform mode shapes, unit platform modal mass.
+    steps : tuple of float, optional
+        Relative steps tried in turn (default 2.5e-7 and 10, 100, 1000 times smaller).
 
     Returns
     -------
@@ -1507,14 +1517,18 @@ def cable_energy(
     near = np.zeros(k, bool)
     unresolved = np.zeros(k, bool)
     todo = np.arange(k)
-    for step_i, h in enumerate(_FD_STEPS):
+    for step_i, h in enumerate(steps):
         if todo.size == 0:
             break
         w = omega[todo]
         dirty = j0(w * (1 + 4 * h), todo) != j0(w * (1 - 4 * h), todo)
         if step_i == 0:
-            near[todo] = dirty
-        if step_i == len(_FD_STEPS) - 1:
+            if 4 * h == ILL_CONDITIONED_RTOL:  # the first stencil is the ill-conditioned window
+                near[todo] = dirty
+            else:
+                r = ILL_CONDITIONED_RTOL
+                near[todo] = j0(w * (1 + r), todo) != j0(w * (1 - r), todo)
+        if step_i == len(steps) - 1:
             unresolved[todo] = dirty
             dirty[:] = False
         clean = todo[~dirty]
