@@ -148,8 +148,11 @@ def _workspace_checks(robot, data, ws):
     assert data["n_poses"] == 9
     for name, values in res.data.items():
         got = np.array(data["data"][name], dtype=float)  # JSON null -> NaN
-        np.testing.assert_allclose(got, np.asarray(values, dtype=float), rtol=1e-15)
+        # JSON has neither NaN nor inf: both are null (no platform mode is inf; the status
+        # columns tell it from a failure).
         v = np.asarray(values, dtype=float)
+        v = np.where(np.isinf(v), np.nan, v)
+        np.testing.assert_allclose(got, v, rtol=1e-15)
         if v.ndim == 1 and np.isfinite(v).any():
             assert data["summary"][name]["max"] == pytest.approx(np.nanmax(v), rel=1e-15)
 

@@ -202,7 +202,14 @@ def test_a_successful_sweep_pose_has_every_requested_quantity(robots, name):
     for key, values in res.data.items():
         if key in skip:
             continue
-        bad = ~np.isfinite(values[ok])
+        v = values[ok]
+        if key == "first_platform_frequency_dsm":
+            # +inf is an answer: no mode can have a platform share above the threshold
+            # (docs/workspace.md#the-platform-mode-search); never NaN at an ok pose.
+            none = np.isposinf(v)
+            assert (res.data["cable_modes_near_first_platform_mode"][ok][none] == 0).all()
+            v = v[~none]
+        bad = ~np.isfinite(v)
         assert not bad.any(), f"{name}: {key} not finite at {int(bad.sum())} 'ok' poses"
     failed = ~ok
     assert all(res.messages[k] for k in np.flatnonzero(failed)), "a failed pose without a message"
