@@ -82,7 +82,7 @@ import time
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -797,6 +797,74 @@ def bench_inverse_statics(cfg: Config) -> list[SectionResult]:
         _bench_inverse_robot(cfg, name, cfg.seed + k)
         for k, name in enumerate(("r8", "cogiro"), start=10)
     ]
+
+
+TRAJECTORY_PATHS = {
+    "r8": ([-0.6, -0.4, 0.8, 0.0, 0.0, 0.0], [0.6, 0.5, 1.6, 0.0, 0.0, 0.05]),
+    "cogiro": ([-3.0, -2.0, 1.5, 0.0, 0.0, 0.0], [3.0, 2.0, 2.5, 0.02, 0.0, 0.03]),
+}
+"""Straight paths through each robot's workspace for the trajectory section (1000 poses)."""
+
+
+def _bench_trajectory_robot(
+    cfg: Config, name: str, a: list[float], b: list[float]
+) -> SectionResult:
+    """One robot's path: warm-started vs cold trajectory, and the infeasible-pose cost."""
+    from cdpr_fast import path, statics
+
+    title = f"Trajectory inverse statics ({name}, 1000 poses of a line)"
+    base = "cdpr_fast trajectory, warm starts, 1 thread"
+    robot, why = _load_robot(name)
+    if robot is None:
+        return SectionResult(
+            title=title, rows=[Row(method=base, solves=0, seconds=None, note=why)], baseline=base
+        )
+    poses = path.line(a, b, n=1000)
+    rows = []
+    runs: list[tuple[str, dict[str, Any]]] = [
+        (base, {"parallel": False}),
+        ("cdpr_fast trajectory, cold starts, 1 thread", {"parallel": False, "warm_start": False}),
+        ("cdpr_fast trajectory, warm starts, all threads", {}),
+    ]
+    for method, kwargs in runs:
+
+        def run(kw: dict[str, Any] = kwargs) -> Any:
+            return statics.trajectory(robot, poses, **kw)
+
+        row, res = _timed_batch(method, run, len(poses), cfg.repeats, note="-")
+        rows.append(replace(row, note=_status_counts(res.status)))
+    warm, cold = rows[0].us_per_solve, rows[1].us_per_solve
+    notes = ["each row includes the spring model's lengths of every pose (one more batch)"]
+    if warm and cold:
+        notes.insert(0, f"warm / cold = {warm / cold:.2f} per pose (1 thread)")
+    # The cost of finding out that a pose is infeasible (random poses, the infeasible ones).
+    rand = random_poses(robot, cfg.n_poses, cfg.seed + 30)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        bad = rand[statics.inverse_statics_batch(robot, rand).status == 4]
+    if bad.size:
+        row, _ = _timed_batch(
+            "cdpr_fast inverse_statics_batch, infeasible poses, 1 thread",
+            lambda: statics.inverse_statics_batch(robot, bad, parallel=False),
+            len(bad),
+            cfg.repeats,
+            note="all infeasible",
+        )
+        rows.append(row)
+    return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
+
+
+TRAJECTORY_PATHS = {
+    "r8": ([-0.6, -0.4, 0.8, 0.0, 0.0, 0.0], [0.6, 0.5, 1.6, 0.0, 0.0, 0.05]),
+    "cogiro": ([-3.0, -2.0, 1.5, 0.0, 0.0, 0.0], [3.0, 2.0, 2.5, 0.02, 0.0, 0.03]),
+}
+"""Straight paths through each robot's workspace for the trajectory section (1000 poses)."""
+
+
+@section("trajectory")
+def bench_trajectory(cfg: Config) -> list[SectionResult]:
+    """A 1000-pose path of R8 and CoGiRo: warm-started vs cold, and infeasible-pose cost."""
+    return [_bench_trajectory_robot(cfg, n, a, b) for n, (a, b) in TRAJECTORY_PATHS.items()]
 
 
 def random_loads(n: int, seed: int) -> tuple[FloatArray, FloatArray]:

@@ -32,8 +32,16 @@ def test_trajectory_equals_cold_solves_and_reports_infeasible_poses(robots, name
     assert (~tr.success).any() and tr.success.sum() > 100, "the path must leave the workspace"
     assert np.isnan(tr.unstrained_lengths[~tr.success]).all()
     ok = tr.success
-    np.testing.assert_array_equal(tr.unstrained_lengths[ok], cold.unstrained_lengths[ok])
-    np.testing.assert_array_equal(tr.tensions_exit[ok], cold.tensions_exit[ok])
+    # Warm starts end at the same KKT point as cold solves, within the SQP's stopping rule (a
+    # last step below 1e-10 of the tension scale): measured 2e-11 relative on both robots.
+    np.testing.assert_allclose(tr.unstrained_lengths[ok], cold.unstrained_lengths[ok], rtol=1e-9)
+    np.testing.assert_allclose(tr.tensions[ok], cold.tensions[ok], rtol=1e-9)
+    np.testing.assert_allclose(tr.tensions_exit[ok], cold.tensions_exit[ok], rtol=1e-9)
+    # Without warm starts the trajectory is the batch, bit for bit.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        plain = S.trajectory(robot, poses, warm_start=False)
+    np.testing.assert_array_equal(plain.unstrained_lengths[ok], cold.unstrained_lengths[ok])
     np.testing.assert_allclose(
         tr.length_difference[ok],
         tr.unstrained_lengths[ok] - spring.unstrained_lengths[ok],

@@ -141,6 +141,7 @@ def inverse_statics(
     threads: int | None = None,
     max_iter: int = 100,
     rtol: float = 1e-12,
+    warm: bool = False,
 ) -> dict[str, Any]: ...
 def inverse_statics_one(
     robot: RobotCore,

@@ -1199,12 +1199,16 @@ def trajectory(
     load: float | ArrayLike | None = None,
     parallel: bool = True,
     threads: int | None = None,
+    warm_start: bool = True,
 ) -> TrajectoryResult:
     """Inverse statics along an ordered path of poses: the lengths a controller commands.
 
-    Every pose is solved as by :func:`inverse_statics_batch` (rayon-parallel, independent of
-    the thread count); a pose that cannot be solved (outside the workspace) gets a status and
-    NaN and the rest of the path is kept. The result adds the straight-spring lengths and
+    Each pose of the catenary model starts from the solution of the pose before it (a warm
+    start, in segments of 64 poses solved in parallel; a pose after a failed one starts cold),
+    and gets the solution :func:`inverse_statics_batch` gives, to the solve's tolerance
+    (docs/statics.md#trajectories); results do not depend on the thread count. A pose that
+    cannot be solved (outside the workspace) gets a status and NaN and the rest of the path is
+    kept. The result adds the straight-spring lengths and
     their difference, the tensions at both ends and, with ``load``, the pose error under a
     load change at every pose (one batched forward solve per pose, lengths held).
 
@@ -1224,6 +1228,9 @@ def trajectory(
         every pose with the commanded lengths held (forward statics from the pose).
     parallel, threads
         As in :func:`inverse_statics_batch`.
+    warm_start : bool, optional
+        Start each pose from the previous solution (default); False solves every pose cold,
+        as :func:`inverse_statics_batch`.
 
     Returns
     -------
@@ -1246,7 +1253,11 @@ def trajectory(
     w = np.ascontiguousarray(np.broadcast_to(_wrench_array(robot, wrench), (n, 6)))
     am = np.full(n, _mass(added_mass))
     th = check_threads(threads)
-    cols = _core.inverse_statics(core, p, w, am, model=model, parallel=parallel, threads=th)
+    if not isinstance(warm_start, (bool, np.bool_)):
+        raise _invalid("warm_start", f"expected True or False, got {warm_start!r}")
+    cols = _core.inverse_statics(
+        core, p, w, am, model=model, parallel=parallel, threads=th, warm=bool(warm_start)
+    )
     spring = _core.inverse_statics(core, p, w, am, model="spring", parallel=parallel, threads=th)
     status = np.array(cols["status"], dtype=np.int32)
     messages = list(cols["messages"])

@@ -9,7 +9,7 @@ use crate::error::{CdprError, Status};
 use crate::parallel::map_indexed;
 use crate::robot::{Pose, Robot};
 use crate::state::{Load, Model, Statics};
-use crate::statics::{forward, inverse, is_stable, StaticsOptions};
+use crate::statics::{forward, inverse, inverse_from, is_stable, StaticsOptions};
 
 /// One solved item: the statics and whether its equilibrium is stable.
 pub type StaticsItem = Result<(Statics, bool), CdprError>;
@@ -181,6 +181,49 @@ pub fn inverse_batch(
         let stable = is_stable(robot, &st).unwrap_or(false);
         Ok((st, stable))
     })
+}
+
+/// Poses of a path solved one after the other, each from the previous solution (a fixed
+/// number, so that the segments, solved in parallel, do not depend on the thread count).
+pub const PATH_SEGMENT: usize = 64;
+
+/// Inverse statics along an ordered path of `n` poses (arrays as in [`inverse_batch`]), each
+/// pose warm-started from the solution of the pose before it ([`inverse_from`]) within
+/// segments of [`PATH_SEGMENT`] poses; a pose after a failed one starts cold. Each solution
+/// is the one [`inverse_batch`] gives, to the solve's tolerance (docs/statics.md#trajectories).
+///
+/// # Errors
+/// As [`inverse_batch`].
+pub fn inverse_path(
+    robot: &Robot,
+    poses: &[f64],
+    wrenches: &[f64],
+    added_mass: &[f64],
+    model: Model,
+    opts: &StaticsOptions,
+    parallel: bool,
+) -> Result<Vec<StaticsItem>, CdprError> {
+    let n = rows("poses", poses, 6)?;
+    check_len("wrench", rows("wrench", wrenches, 6)?, n)?;
+    check_len("added_mass", added_mass.len(), n)?;
+    let segments = n.div_ceil(PATH_SEGMENT);
+    let parts = map_indexed(segments, parallel, |s| {
+        let mut out: Vec<StaticsItem> = Vec::with_capacity(PATH_SEGMENT);
+        let mut previous: Option<Statics> = None;
+        for k in s * PATH_SEGMENT..((s + 1) * PATH_SEGMENT).min(n) {
+            let item = Pose::from_slice("pose", &poses[6 * k..6 * k + 6]).and_then(|pose| {
+                let load = Load::from_slice(&wrenches[6 * k..6 * k + 6], added_mass[k])?;
+                inverse_from(robot, &pose, model, &load, opts, previous.as_ref())
+            });
+            previous = item.as_ref().ok().cloned();
+            out.push(item.map(|st| {
+                let stable = is_stable(robot, &st).unwrap_or(false);
+                (st, stable)
+            }));
+        }
+        out
+    })?;
+    Ok(parts.into_iter().flatten().collect())
 }
 
 /// Forward statics of unstrained lengths `l0` `(m,)` under `n` loads (`wrenches` `(n, 6)`,

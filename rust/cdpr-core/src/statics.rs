@@ -347,6 +347,22 @@ fn tension_qp(
     Ok(TensionQp { y, lo, hi, lambda })
 }
 
+/// The minimum-norm solution of `A τ = b` clipped to `[lower, upper]` (`lower` where `A Aᵀ` is
+/// singular): the start of the sag-aware iteration when straight cables cannot hold the pose.
+fn least_squares_tensions(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    lower: &[f64],
+    upper: &[f64],
+) -> DVector<f64> {
+    let m = a.ncols();
+    let tau = (a * a.transpose())
+        .cholesky()
+        .map(|ch| a.transpose() * ch.solve(b))
+        .unwrap_or_else(|| DVector::from_column_slice(lower));
+    DVector::from_fn(m, |i, _| tau[i].max(lower[i]).min(upper[i].max(lower[i])))
+}
+
 /// Rows of the wrench equations: force rows and (rigid) moment rows scaled by 1/L.
 fn wrench_rows(robot: &Robot) -> usize {
     robot.dof()
@@ -426,6 +442,35 @@ pub fn inverse(
     load: &Load,
     opts: &StaticsOptions,
 ) -> Result<Statics, CdprError> {
+    inverse_from(robot, pose, model, load, opts, None)
+}
+
+/// [`inverse`] started from the solution `start` of a nearby pose (a warm start: a trajectory's
+/// previous pose). The catenary model then begins its sequential QP from `start`'s tensions and
+/// cable states instead of the straight-cable solution; the answer is the same KKT point (to
+/// the solve's tolerance), since the lowest admissible tension of every cable is a function of
+/// the pose alone (docs/statics.md#the-knee-margin). The spring model ignores `start`.
+///
+/// # Errors
+/// As [`inverse`]; a `start` of another robot is an [`CdprError::InvalidInput`].
+pub fn inverse_from(
+    robot: &Robot,
+    pose: &Pose,
+    model: Model,
+    load: &Load,
+    opts: &StaticsOptions,
+    start: Option<&Statics>,
+) -> Result<Statics, CdprError> {
+    if let Some(st) = start {
+        if st.cables.len() != robot.m() {
+            return Err(CdprError::invalid(
+                "start",
+                st.cables.len() as f64,
+                "the starting solution belongs to another robot",
+            ));
+        }
+    }
+    let start = start.filter(|st| model == Model::Catenary && st.model == Model::Catenary);
     let geo = geometry(robot, pose)?;
     let m = robot.m();
     let ext = external_wrench(robot, pose, load);
@@ -438,17 +483,37 @@ pub fn inverse(
     }
     let tmax: Vec<f64> = robot.cables().iter().map(|c| c.tension_max).collect();
     let tmin: Vec<f64> = robot.cables().iter().map(|c| c.tension_min).collect();
-    let qp0 = tension_qp(
-        robot,
-        &tmin,
-        &a,
-        &b,
-        &vec![1.0; m],
-        &tmax,
-        &vec![1.0; m],
-        &vec![0.0; m],
-    )?;
-    let (tau0, lo0, hi0) = (qp0.y, qp0.lo, qp0.hi);
+    let (tau0, lo0, hi0) = match start {
+        Some(st) => (
+            DVector::from_iterator(m, st.cables.iter().map(|c| c.tension_platform)),
+            Vec::new(),
+            Vec::new(),
+        ),
+        None => {
+            let qp0 = tension_qp(
+                robot,
+                &tmin,
+                &a,
+                &b,
+                &vec![1.0; m],
+                &tmax,
+                &vec![1.0; m],
+                &vec![0.0; m],
+            );
+            match qp0 {
+                Ok(qp0) => (qp0.y, qp0.lo, qp0.hi),
+                // Straight cables cannot hold the pose, sagging ones may (their forces point
+                // differently): the sag-aware iteration starts from the least-squares tensions
+                // within the bounds and its own QPs decide.
+                Err(CdprError::Infeasible { .. }) if model == Model::Catenary => (
+                    least_squares_tensions(&a, &b, &tmin, &tmax),
+                    Vec::new(),
+                    Vec::new(),
+                ),
+                Err(e) => return Err(e),
+            }
+        }
+    };
     if model == Model::Spring {
         let cables: Vec<CableStatics> = geo
             .iter()
@@ -494,7 +559,15 @@ pub fn inverse(
     let mut pts: Vec<CurvePoint> = Vec::with_capacity(m);
     for i in 0..m {
         tau[i] = tau[i].max(lower[i]);
-        let p = match curve(i, tau[i], None) {
+        let guess = start.map(|st| {
+            let c = &st.cables[i];
+            (c.fx, c.fz, c.l0)
+        });
+        let first = match guess {
+            Some(g) => curve(i, tau[i], Some(g)).or_else(|_| curve(i, tau[i], None)),
+            None => curve(i, tau[i], None),
+        };
+        let p = match first {
             Ok(p) => p,
             Err(CdprError::Slack { .. }) if raise(i, &mut lower)? => {
                 tau[i] = tau[i].max(lower[i]);
@@ -508,117 +581,145 @@ pub fn inverse(
     let mut bounds = (Vec::new(), Vec::new());
     let mut lambda: Option<DVector<f64>> = None;
     let mut converged = false;
-    while iterations < opts.max_iter {
-        iterations += 1;
-        // Linearise the cable wrenches along their force curves.
-        let mut a = DMatrix::zeros(rows, m);
-        let mut bl = b.clone();
-        let mut slope = vec![1.0; m];
-        let mut rhs = vec![f64::INFINITY; m];
-        for i in 0..m {
-            let (s, t) = (&pts[i].state, &pts[i].tangent);
-            let g = &geo[i];
-            let f = -g.plane.to_world(s.fx, s.fz);
-            let df = -g.plane.to_world(t[0], t[1]);
-            let col = column(robot, &df, &g.lever);
-            bl -= column(robot, &f, &g.lever) - &col * tau[i];
-            a.set_column(i, &col);
-            let dfa = t[1] - s.cable.weight * t[2];
-            let dta = (s.fx * t[0] + s.fa * dfa) / s.tau_a;
-            let c = &robot.cables()[i];
-            if c.tension_max.is_finite() {
-                slope[i] = dta;
-                rhs[i] = c.tension_max - s.tau_a + dta * tau[i];
-            }
-        }
-        // Diagonal Hessian of the Lagrangian: 1 − λᵀ d²wᵢ/dτᵢ² (the force curves' curvature,
-        // by differences of the tangents), kept positive; without it the iteration can cycle
-        // near strongly curved (slack-ish) cables.
-        let mut hess = vec![1.0; m];
-        // Only once the plain iteration has not converged in two steps: it costs a second
-        // curve solve per cable, and mildly curved robots converge in 2–4 steps without it.
-        let curvature = if iterations >= 3 {
-            lambda.as_ref()
-        } else {
-            None
-        };
-        if let Some(lam) = curvature {
+    loop {
+        while iterations < opts.max_iter {
+            iterations += 1;
+            // Linearise the cable wrenches along their force curves.
+            let mut a = DMatrix::zeros(rows, m);
+            let mut bl = b.clone();
+            let mut slope = vec![1.0; m];
+            let mut rhs = vec![f64::INFINITY; m];
             for i in 0..m {
-                let s = &pts[i].state;
-                let t = &pts[i].tangent;
-                let dt = 1e-6 * tau[i].max(1e-3);
-                let start = (s.fx + dt * t[0], s.fz + dt * t[1], s.cable.l0 + dt * t[2]);
-                if let Ok(p2) = curve(i, tau[i] + dt, Some(start)) {
-                    let g = &geo[i];
-                    let d1 = column(robot, &(-g.plane.to_world(t[0], t[1])), &g.lever);
-                    let t2 = &p2.tangent;
-                    let d2 = column(robot, &(-g.plane.to_world(t2[0], t2[1])), &g.lever);
-                    let curv = (d2 - d1) / dt;
-                    hess[i] = (1.0 - lam.dot(&curv)).max(0.05);
+                let (s, t) = (&pts[i].state, &pts[i].tangent);
+                let g = &geo[i];
+                let f = -g.plane.to_world(s.fx, s.fz);
+                let df = -g.plane.to_world(t[0], t[1]);
+                let col = column(robot, &df, &g.lever);
+                bl -= column(robot, &f, &g.lever) - &col * tau[i];
+                a.set_column(i, &col);
+                let dfa = t[1] - s.cable.weight * t[2];
+                let dta = (s.fx * t[0] + s.fa * dfa) / s.tau_a;
+                let c = &robot.cables()[i];
+                if c.tension_max.is_finite() {
+                    slope[i] = dta;
+                    rhs[i] = c.tension_max - s.tau_a + dta * tau[i];
                 }
             }
-        }
-        let qp = tension_qp(robot, &lower, &a, &bl, &slope, &rhs, &hess, tau.as_slice())?;
-        let y = qp.y;
-        lambda = Some(qp.lambda);
-        bounds = (qp.lo, qp.hi);
-        // Step along y − τ, halving while a curve point cannot be solved.
-        let dir = &y - &tau;
-        let mut alpha = 1.0;
-        let mut new_pts = None;
-        for _ in 0..30 {
-            let trial: Result<Vec<CurvePoint>, CdprError> = (0..m)
-                .map(|i| {
-                    let s = &pts[i].state;
-                    let t = tau[i] + alpha * dir[i];
-                    let d = t - tau[i];
-                    let start = (
-                        s.fx + d * pts[i].tangent[0],
-                        s.fz + d * pts[i].tangent[1],
-                        s.cable.l0 + d * pts[i].tangent[2],
-                    );
-                    curve(i, t, Some(start)).or_else(|_| curve(i, t, None))
-                })
-                .collect();
-            match trial {
-                Ok(p) => {
-                    new_pts = Some(p);
-                    break;
-                }
-                Err(e) if alpha < 1e-6 => return Err(e),
-                Err(_) => alpha *= 0.5,
-            }
-            if alpha == 0.5 {
-                // The full step failed: a cable asked for a tension below its catenary's
-                // minimum raises its lower bound to it, and the QP is solved again.
-                let mut changed = false;
+            // Diagonal Hessian of the Lagrangian: 1 − λᵀ d²wᵢ/dτᵢ² (the force curves' curvature,
+            // by differences of the tangents), kept positive; without it the iteration can cycle
+            // near strongly curved (slack-ish) cables.
+            let mut hess = vec![1.0; m];
+            // Only once the plain iteration has not converged in two steps: it costs a second
+            // curve solve per cable, and mildly curved robots converge in 2–4 steps without it.
+            let curvature = if iterations >= 3 {
+                lambda.as_ref()
+            } else {
+                None
+            };
+            if let Some(lam) = curvature {
                 for i in 0..m {
-                    if y[i] < tau[i] && curve(i, y[i], None).is_err() {
-                        changed |= raise(i, &mut lower)?;
+                    let s = &pts[i].state;
+                    let t = &pts[i].tangent;
+                    let dt = 1e-6 * tau[i].max(1e-3);
+                    let start = (s.fx + dt * t[0], s.fz + dt * t[1], s.cable.l0 + dt * t[2]);
+                    if let Ok(p2) = curve(i, tau[i] + dt, Some(start)) {
+                        let g = &geo[i];
+                        let d1 = column(robot, &(-g.plane.to_world(t[0], t[1])), &g.lever);
+                        let t2 = &p2.tangent;
+                        let d2 = column(robot, &(-g.plane.to_world(t2[0], t2[1])), &g.lever);
+                        let curv = (d2 - d1) / dt;
+                        hess[i] = (1.0 - lam.dot(&curv)).max(0.05);
                     }
                 }
-                if changed {
-                    break;
+            }
+            let qp = tension_qp(robot, &lower, &a, &bl, &slope, &rhs, &hess, tau.as_slice())?;
+            let y = qp.y;
+            lambda = Some(qp.lambda);
+            bounds = (qp.lo, qp.hi);
+            // Step along y − τ, halving while a curve point cannot be solved.
+            let dir = &y - &tau;
+            let mut alpha = 1.0;
+            let mut new_pts = None;
+            for _ in 0..30 {
+                let trial: Result<Vec<CurvePoint>, CdprError> = (0..m)
+                    .map(|i| {
+                        let s = &pts[i].state;
+                        let t = tau[i] + alpha * dir[i];
+                        let d = t - tau[i];
+                        let start = (
+                            s.fx + d * pts[i].tangent[0],
+                            s.fz + d * pts[i].tangent[1],
+                            s.cable.l0 + d * pts[i].tangent[2],
+                        );
+                        curve(i, t, Some(start)).or_else(|_| curve(i, t, None))
+                    })
+                    .collect();
+                match trial {
+                    Ok(p) => {
+                        new_pts = Some(p);
+                        break;
+                    }
+                    Err(e) if alpha < 1e-6 => return Err(e),
+                    Err(_) => alpha *= 0.5,
+                }
+                if alpha == 0.5 {
+                    // The full step failed: a cable asked for a tension below its catenary's
+                    // minimum raises its lower bound to it, and the QP is solved again.
+                    let mut changed = false;
+                    for i in 0..m {
+                        if y[i] < tau[i] && curve(i, y[i], None).is_err() {
+                            changed |= raise(i, &mut lower)?;
+                        }
+                    }
+                    if changed {
+                        break;
+                    }
                 }
             }
-        }
-        let Some(p) = new_pts else {
-            if alpha == 0.5 {
-                continue; // bounds raised: re-solve the QP from the same point
-            }
-            break;
-        };
-        pts = p;
-        tau += &dir * alpha;
+            let Some(p) = new_pts else {
+                if alpha == 0.5 {
+                    continue; // bounds raised: re-solve the QP from the same point
+                }
+                break;
+            };
+            pts = p;
+            tau += &dir * alpha;
 
-        let cables: Vec<CableStatics> = (0..m)
-            .map(|i| catenary_cable(&geo[i], &pts[i].state))
-            .collect();
-        let res = residual_norm(robot, &wrench_residual(&cables, &ext));
-        let step = alpha * dir.amax();
-        if res <= opts.rtol * scale && step <= 1e-10 * tau.amax().max(scale) {
-            converged = true;
+            let cables: Vec<CableStatics> = (0..m)
+                .map(|i| catenary_cable(&geo[i], &pts[i].state))
+                .collect();
+            let res = residual_norm(robot, &wrench_residual(&cables, &ext));
+            let step = alpha * dir.amax();
+            if res <= opts.rtol * scale && step <= 1e-10 * tau.amax().max(scale) {
+                converged = true;
+                break;
+            }
+        }
+        // The lowest admissible tension is max(tension_min, KNEE_MARGIN × knee) whatever path
+        // the iteration took: a cable that ended below KNEE_CHECK × the knee estimate without
+        // its bound raised gets the exact knee, and the solve goes on if the bound moves.
+        if !converged {
             break;
+        }
+        let mut raised = false;
+        for i in 0..m {
+            let c = &robot.cables()[i];
+            let t = pts[i].state.tau_b;
+            if lower[i] <= c.tension_min && near_knee(&geo[i].plane, c.weight, t) {
+                raised |= raise(i, &mut lower)? && t < lower[i];
+            }
+        }
+        if !raised {
+            break;
+        }
+        converged = false;
+        for i in 0..m {
+            if tau[i] < lower[i] {
+                tau[i] = lower[i];
+                let s = &pts[i].state;
+                pts[i] = curve(i, tau[i], Some((s.fx, s.fz, s.cable.l0)))
+                    .or_else(|_| curve(i, tau[i], None))?;
+            }
         }
     }
     let cables: Vec<CableStatics> = (0..m)
@@ -650,6 +751,60 @@ pub fn inverse(
 /// above it: with 1.001 some poses needed 100 SQP steps or failed, with 1.05 none of 2000
 /// random R8/fc8 poses did.
 pub const KNEE_MARGIN: f64 = 1.05;
+
+/// A cable whose solved tension at B is below this multiple of [`knee_estimate`] has its
+/// lowest catenary tension computed exactly ([`min_tension`]) after the solve, so that the
+/// lower bound `max(tension_min, KNEE_MARGIN × knee)` holds whatever path the iteration took
+/// (the estimate is never below the knee on the spans tested, 1.0–1.9 times it; elasticity,
+/// which it ignores, lowers the knee by about τ/EA, so 1.1 is a wide margin).
+pub const KNEE_CHECK: f64 = 1.1;
+
+/// Half-span parameters `u = x/(2a)` at which [`knee_estimate`] evaluates the catenary: a
+/// geometric grid from 0.1 to 40 (`u ≈ 1.2` is the level span's optimum; steep spans with B
+/// far below A have theirs at large `u`, the vertex near B).
+const KNEE_U: [f64; 14] = [
+    0.1, 0.16, 0.25, 0.4, 0.63, 1.0, 1.2, 1.6, 2.5, 4.0, 6.3, 10.0, 16.0, 40.0,
+];
+
+/// The least tension at B over a grid of inextensible catenaries through the two ends of
+/// `plane` [N], cable weight `weight` [N/m]: an upper bound of the lowest tension at B an
+/// inextensible cable can have over all lengths (its knee), and close to the elastic cable's
+/// ([`min_tension`]) when `τ ≪ EA`; on horizontal spans of 0.2–20 m and vertical ones from
+/// −20 to +12 m it is 1.0–1.9 times [`min_tension`] (a `statics` test). Closed form for each grid value `u = x/(2a)`:
+/// with `y = a cosh((s − s0)/a)`, `τ_B = w a cosh(μ + u)`, `sinh μ = z/(2a sinh u)`
+/// (Irvine 1981, §1.3).
+#[must_use]
+pub fn knee_estimate(plane: &CablePlane, weight: f64) -> f64 {
+    let (x, z) = (plane.x, plane.z);
+    if weight == 0.0 || (x == 0.0 && z < 0.0) {
+        return 0.0;
+    }
+    if x == 0.0 {
+        return weight * z.abs();
+    }
+    KNEE_U
+        .iter()
+        .map(|&u| catenary_end_tension(x, z, weight, u))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Tension at B [N] of the inextensible catenary with `u = x/(2a)` through spans `(x, z)`.
+fn catenary_end_tension(x: f64, z: f64, weight: f64, u: f64) -> f64 {
+    let a = x / (2.0 * u);
+    let mu = (z / (2.0 * a * u.sinh())).asinh();
+    weight * a * (mu + u).cosh()
+}
+
+/// Whether a cable at tension `tau` at B may lie below `KNEE_CHECK × KNEE_MARGIN` × its knee:
+/// one catenary first (u = 1.2, an upper bound of the grid's least), the whole grid only
+/// when that does not settle it.
+fn near_knee(plane: &CablePlane, weight: f64, tau: f64) -> bool {
+    let limit = KNEE_CHECK * KNEE_MARGIN;
+    if plane.x > 0.0 && tau >= limit * catenary_end_tension(plane.x, plane.z, weight, 1.2) {
+        return false;
+    }
+    tau < limit * knee_estimate(plane, weight)
+}
 
 /// The lowest tension at B that a cable spanning `plane` can have, over all unstrained lengths
 /// (longer cables hang deeper and B carries more of their weight), by Illinois regula falsi on

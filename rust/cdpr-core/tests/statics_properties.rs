@@ -194,3 +194,105 @@ fn infeasible_pose_names_the_bounds() {
         Err(CdprError::Infeasible { .. })
     ));
 }
+
+#[test]
+fn knee_estimate_bounds_the_lowest_tension_from_above() {
+    use cdpr_core::catenary::{CablePlane, SolveOptions};
+    use cdpr_core::statics::{knee_estimate, min_tension};
+    let mut ratios = Vec::new();
+    for k in 0..400 {
+        let x = 0.2 + (k % 20) as f64;
+        let z = -20.0 + (k / 20) as f64 * 1.6;
+        let plane = CablePlane {
+            u: Vector3::x(),
+            v: Vector3::y(),
+            x,
+            z,
+        };
+        for (w, ea) in [(1.0, 1e5), (10.0, 1e6), (0.5, 2e4)] {
+            let exact = min_tension(&plane, w, ea, &SolveOptions::default()).unwrap();
+            ratios.push(knee_estimate(&plane, w) / exact);
+        }
+    }
+    let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = ratios.iter().copied().fold(0.0, f64::max);
+    // An upper bound (elasticity only lowers the knee, by about τ/EA) and never loose by more
+    // than 2 (measured 1.0000–1.91 on this grid).
+    assert!(lo >= 1.0 - 1e-9, "estimate below the knee: {lo}");
+    assert!(hi < 2.0, "estimate too loose: {hi}");
+}
+
+#[test]
+fn warm_starts_reach_the_cold_solution() {
+    use cdpr_core::statics::inverse_from;
+    let robot = r8(0.1);
+    let load = Load::default();
+    let mut previous = None;
+    let (mut solved, mut failed) = (0, 0);
+    for k in 0..60 {
+        let t = f64::from(k) / 59.0;
+        let p = pose(
+            -2.4 + 4.8 * t,
+            -0.3 + 0.6 * t,
+            1.0 + 0.5 * t,
+            0.0,
+            0.0,
+            0.05 * t,
+        );
+        let cold = inverse(&robot, &p, Model::Catenary, &load, &opts());
+        let warm = inverse_from(
+            &robot,
+            &p,
+            Model::Catenary,
+            &load,
+            &opts(),
+            previous.as_ref(),
+        );
+        match (&cold, &warm) {
+            (Ok(cold), Ok(warm)) => {
+                solved += 1;
+                for (a, b) in cold.cables.iter().zip(&warm.cables) {
+                    // The SQP stops at a step below 1e-10 of the tension scale.
+                    let t = a.tension_platform;
+                    assert!((t - b.tension_platform).abs() <= 1e-9 * t);
+                    assert!((a.l0 - b.l0).abs() <= 1e-9 * a.l0);
+                }
+            }
+            (Err(_), Err(_)) => failed += 1,
+            _ => panic!("pose {k}: cold {cold:?} but warm {warm:?}"),
+        }
+        previous = warm.ok();
+    }
+    // The path leaves the workspace and comes back.
+    assert!(
+        solved >= 10 && failed >= 1,
+        "{solved} solved, {failed} failed"
+    );
+}
+
+#[test]
+fn straight_cable_infeasibility_does_not_reject_a_sag_feasible_pose() {
+    // Near CoGiRo's workspace boundary: straight cables would need c3 below tension_min, the
+    // sagging ones hold the pose (c2 at tension_min).
+    let robot = cogiro();
+    let p = pose(
+        -4.0 + 10.5 * 586.0 / 599.0,
+        -3.0 + 7.5 * 586.0 / 599.0,
+        1.2 + 1.6 * 586.0 / 599.0,
+        0.02 * 586.0 / 599.0,
+        0.0,
+        0.03 * 586.0 / 599.0,
+    );
+    let load = Load::default();
+    assert!(matches!(
+        inverse(&robot, &p, Model::Spring, &load, &opts()),
+        Err(CdprError::Infeasible { .. })
+    ));
+    let st = inverse(&robot, &p, Model::Catenary, &load, &opts()).unwrap();
+    let tmin = robot.cables()[1].tension_min;
+    assert!(st
+        .cables
+        .iter()
+        .all(|c| c.tension_platform >= tmin * (1.0 - 1e-12)));
+    assert!(st.residual <= 1e-9 * robot.platform().mass * 9.81);
+}

@@ -3,7 +3,7 @@
 use crate::arrays::{output, Input};
 use crate::error::CoreError;
 use crate::{run, LONG_STATICS};
-use cdpr_core::batch::{forward_batch, forward_each, inverse_batch, StaticsColumns};
+use cdpr_core::batch::{forward_batch, forward_each, inverse_batch, inverse_path, StaticsColumns};
 use cdpr_core::robot::{Platform, Pose, Robot};
 use cdpr_core::state::{Load, Model, Statics};
 use cdpr_core::statics::{forward, inverse, is_stable, StaticsOptions};
@@ -178,10 +178,11 @@ impl PyStatics {
 }
 
 /// Inverse statics of `n` poses (`(n, 6)`), wrenches `(n, 6)` and added masses `(n,)`: statics
-/// columns with a per-item status.
+/// columns with a per-item status; with `warm`, the poses are a path, each solved from the one
+/// before it.
 #[pyfunction]
 #[pyo3(signature = (robot, poses, wrench, added_mass, *, model, parallel=true, threads=None,
-                    max_iter=100, rtol=1e-12))]
+                    max_iter=100, rtol=1e-12, warm=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn inverse_statics<'py>(
     py: Python<'py>,
@@ -194,6 +195,7 @@ pub fn inverse_statics<'py>(
     threads: Option<usize>,
     max_iter: u32,
     rtol: f64,
+    warm: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mdl: Model = parse(model)?;
     let p = Input::new("poses", &poses, &[None, Some(6)])?;
@@ -202,8 +204,9 @@ pub fn inverse_statics<'py>(
     let (p, w, am) = (p.slice()?, w.slice()?, am.slice()?);
     let r = &robot.inner;
     let opts = options(max_iter, rtol);
+    let solve = if warm { inverse_path } else { inverse_batch };
     let items = run(py, threads, p.len() / 6 >= LONG_STATICS, || {
-        inverse_batch(r, p, w, am, mdl, &opts, parallel)
+        solve(r, p, w, am, mdl, &opts, parallel)
     })?
     .map_err(CoreError)?;
     columns_dict(py, StaticsColumns::pack(r.m(), &items))
