@@ -13,25 +13,39 @@ from scipy.spatial.transform import Rotation
 
 
 @pytest.mark.parametrize(
-    ("name", "start", "end"),
+    ("name", "start", "end", "n"),
     [
-        ("r8", [-0.6, -0.4, 0.8, 0, 0, 0], [0.6, 0.5, 1.6, 0, 0, 0.05]),
-        ("cogiro", [-4.0, -3.0, 1.2, 0, 0, 0], [6.5, 4.5, 2.8, 0.02, 0, 0.03]),
+        ("r8", [-0.6, -0.4, 0.8, 0, 0, 0], [0.6, 0.5, 1.6, 0, 0, 0.05], 600),
+        ("r8", [-0.6, -0.4, 0.8, 0, 0, 0], [0.6, 0.5, 1.6, 0, 0, 0.05], 1000),
+        ("cogiro", [-4.0, -3.0, 1.2, 0, 0, 0], [6.5, 4.5, 2.8, 0.02, 0, 0.03], 600),
     ],
 )
-def test_trajectory_equals_cold_solves_and_reports_infeasible_poses(robots, name, start, end):
+def test_trajectory_equals_cold_solves_and_reports_infeasible_poses(robots, name, start, end, n):
     """The path leaves the workspace: those poses have a status, the rest equal cold solves."""
     robot = robots[name]
-    poses = P.line(start, end, n=600)
+    poses = P.line(start, end, n=n)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ConvergenceWarning)
         tr = S.trajectory(robot, poses)
         cold = S.inverse_statics_batch(robot, poses)
         spring = S.inverse_statics_batch(robot, poses, model="spring")
-    np.testing.assert_array_equal(tr.status, cold.status)
     assert (~tr.success).any() and tr.success.sum() > 100, "the path must leave the workspace"
     assert np.isnan(tr.unstrained_lengths[~tr.success]).all()
-    ok = tr.success
+    # A pose fails only where the cold solve fails (a failed warm start is retried cold)...
+    assert not (cold.success & ~tr.success).any()
+    np.testing.assert_array_equal(tr.status[~tr.success], cold.status[~tr.success])
+    # ...and on the boundary a warm start may find a solution the cold iteration misses (R8 at
+    # 1000 poses: pose 770, where the cold SQP stops at an infeasible linearisation). Such a
+    # solution is checked independently: the forward problem with its lengths returns the pose.
+    extra = np.flatnonzero(tr.success & ~cold.success)
+    assert extra.size <= 2
+    for k in extra:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            fw = S.forward_statics(robot, tr.unstrained_lengths[k], initial_pose=poses[k])
+        np.testing.assert_allclose(fw.pose.position, poses[k, :3], atol=1e-9)
+        assert (tr.tensions[k] >= min(c.tension_min for c in robot.cables) * (1 - 1e-12)).all()
+    ok = cold.success
     # Warm starts end at the same KKT point as cold solves, within the SQP's stopping rule (a
     # last step below 1e-10 of the tension scale): measured 2e-11 relative on both robots.
     np.testing.assert_allclose(tr.unstrained_lengths[ok], cold.unstrained_lengths[ok], rtol=1e-9)
@@ -41,7 +55,9 @@ def test_trajectory_equals_cold_solves_and_reports_infeasible_poses(robots, name
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ConvergenceWarning)
         plain = S.trajectory(robot, poses, warm_start=False)
+    np.testing.assert_array_equal(plain.status, cold.status)
     np.testing.assert_array_equal(plain.unstrained_lengths[ok], cold.unstrained_lengths[ok])
+    ok = tr.success & spring.success
     np.testing.assert_allclose(
         tr.length_difference[ok],
         tr.unstrained_lengths[ok] - spring.unstrained_lengths[ok],

@@ -541,8 +541,15 @@ pub fn inverse_from(
             .map_err(|e| e.in_cable(i, &robot.cable_label(i)))
     };
     // Lowest admissible tension of each cable: tension_min, raised to KNEE_MARGIN × the lowest
-    // tension its catenary can have at this span when tension_min lies below it.
-    let mut lower = tmin.clone();
+    // tension an inextensible catenary can have at this span when tension_min lies below it;
+    // `raise` lifts it further to KNEE_MARGIN × the elastic knee should a force curve still
+    // fail above it (a cable stretched by more than about 5 % at its knee).
+    let mut lower: Vec<f64> = (0..m)
+        .map(|i| {
+            let c = &robot.cables()[i];
+            lowest_tension(&geo[i].plane, c.weight, c.tension_min)
+        })
+        .collect();
     let raise = |i: usize, lower: &mut Vec<f64>| -> Result<bool, CdprError> {
         let c = &robot.cables()[i];
         let knee = min_tension(&geo[i].plane, c.weight, c.ea, &opts.cable)
@@ -581,145 +588,117 @@ pub fn inverse_from(
     let mut bounds = (Vec::new(), Vec::new());
     let mut lambda: Option<DVector<f64>> = None;
     let mut converged = false;
-    loop {
-        while iterations < opts.max_iter {
-            iterations += 1;
-            // Linearise the cable wrenches along their force curves.
-            let mut a = DMatrix::zeros(rows, m);
-            let mut bl = b.clone();
-            let mut slope = vec![1.0; m];
-            let mut rhs = vec![f64::INFINITY; m];
-            for i in 0..m {
-                let (s, t) = (&pts[i].state, &pts[i].tangent);
-                let g = &geo[i];
-                let f = -g.plane.to_world(s.fx, s.fz);
-                let df = -g.plane.to_world(t[0], t[1]);
-                let col = column(robot, &df, &g.lever);
-                bl -= column(robot, &f, &g.lever) - &col * tau[i];
-                a.set_column(i, &col);
-                let dfa = t[1] - s.cable.weight * t[2];
-                let dta = (s.fx * t[0] + s.fa * dfa) / s.tau_a;
-                let c = &robot.cables()[i];
-                if c.tension_max.is_finite() {
-                    slope[i] = dta;
-                    rhs[i] = c.tension_max - s.tau_a + dta * tau[i];
-                }
-            }
-            // Diagonal Hessian of the Lagrangian: 1 − λᵀ d²wᵢ/dτᵢ² (the force curves' curvature,
-            // by differences of the tangents), kept positive; without it the iteration can cycle
-            // near strongly curved (slack-ish) cables.
-            let mut hess = vec![1.0; m];
-            // Only once the plain iteration has not converged in two steps: it costs a second
-            // curve solve per cable, and mildly curved robots converge in 2–4 steps without it.
-            let curvature = if iterations >= 3 {
-                lambda.as_ref()
-            } else {
-                None
-            };
-            if let Some(lam) = curvature {
-                for i in 0..m {
-                    let s = &pts[i].state;
-                    let t = &pts[i].tangent;
-                    let dt = 1e-6 * tau[i].max(1e-3);
-                    let start = (s.fx + dt * t[0], s.fz + dt * t[1], s.cable.l0 + dt * t[2]);
-                    if let Ok(p2) = curve(i, tau[i] + dt, Some(start)) {
-                        let g = &geo[i];
-                        let d1 = column(robot, &(-g.plane.to_world(t[0], t[1])), &g.lever);
-                        let t2 = &p2.tangent;
-                        let d2 = column(robot, &(-g.plane.to_world(t2[0], t2[1])), &g.lever);
-                        let curv = (d2 - d1) / dt;
-                        hess[i] = (1.0 - lam.dot(&curv)).max(0.05);
-                    }
-                }
-            }
-            let qp = tension_qp(robot, &lower, &a, &bl, &slope, &rhs, &hess, tau.as_slice())?;
-            let y = qp.y;
-            lambda = Some(qp.lambda);
-            bounds = (qp.lo, qp.hi);
-            // Step along y − τ, halving while a curve point cannot be solved.
-            let dir = &y - &tau;
-            let mut alpha = 1.0;
-            let mut new_pts = None;
-            for _ in 0..30 {
-                let trial: Result<Vec<CurvePoint>, CdprError> = (0..m)
-                    .map(|i| {
-                        let s = &pts[i].state;
-                        let t = tau[i] + alpha * dir[i];
-                        let d = t - tau[i];
-                        let start = (
-                            s.fx + d * pts[i].tangent[0],
-                            s.fz + d * pts[i].tangent[1],
-                            s.cable.l0 + d * pts[i].tangent[2],
-                        );
-                        curve(i, t, Some(start)).or_else(|_| curve(i, t, None))
-                    })
-                    .collect();
-                match trial {
-                    Ok(p) => {
-                        new_pts = Some(p);
-                        break;
-                    }
-                    Err(e) if alpha < 1e-6 => return Err(e),
-                    Err(_) => alpha *= 0.5,
-                }
-                if alpha == 0.5 {
-                    // The full step failed: a cable asked for a tension below its catenary's
-                    // minimum raises its lower bound to it, and the QP is solved again.
-                    let mut changed = false;
-                    for i in 0..m {
-                        if y[i] < tau[i] && curve(i, y[i], None).is_err() {
-                            changed |= raise(i, &mut lower)?;
-                        }
-                    }
-                    if changed {
-                        break;
-                    }
-                }
-            }
-            let Some(p) = new_pts else {
-                if alpha == 0.5 {
-                    continue; // bounds raised: re-solve the QP from the same point
-                }
-                break;
-            };
-            pts = p;
-            tau += &dir * alpha;
-
-            let cables: Vec<CableStatics> = (0..m)
-                .map(|i| catenary_cable(&geo[i], &pts[i].state))
-                .collect();
-            let res = residual_norm(robot, &wrench_residual(&cables, &ext));
-            let step = alpha * dir.amax();
-            if res <= opts.rtol * scale && step <= 1e-10 * tau.amax().max(scale) {
-                converged = true;
-                break;
-            }
-        }
-        // The lowest admissible tension is max(tension_min, KNEE_MARGIN × knee) whatever path
-        // the iteration took: a cable that ended below KNEE_CHECK × the knee estimate without
-        // its bound raised gets the exact knee, and the solve goes on if the bound moves.
-        if !converged {
-            break;
-        }
-        let mut raised = false;
+    while iterations < opts.max_iter {
+        iterations += 1;
+        // Linearise the cable wrenches along their force curves.
+        let mut a = DMatrix::zeros(rows, m);
+        let mut bl = b.clone();
+        let mut slope = vec![1.0; m];
+        let mut rhs = vec![f64::INFINITY; m];
         for i in 0..m {
+            let (s, t) = (&pts[i].state, &pts[i].tangent);
+            let g = &geo[i];
+            let f = -g.plane.to_world(s.fx, s.fz);
+            let df = -g.plane.to_world(t[0], t[1]);
+            let col = column(robot, &df, &g.lever);
+            bl -= column(robot, &f, &g.lever) - &col * tau[i];
+            a.set_column(i, &col);
+            let dfa = t[1] - s.cable.weight * t[2];
+            let dta = (s.fx * t[0] + s.fa * dfa) / s.tau_a;
             let c = &robot.cables()[i];
-            let t = pts[i].state.tau_b;
-            if lower[i] <= c.tension_min && near_knee(&geo[i].plane, c.weight, t) {
-                raised |= raise(i, &mut lower)? && t < lower[i];
+            if c.tension_max.is_finite() {
+                slope[i] = dta;
+                rhs[i] = c.tension_max - s.tau_a + dta * tau[i];
             }
         }
-        if !raised {
-            break;
-        }
-        converged = false;
-        for i in 0..m {
-            if tau[i] < lower[i] {
-                tau[i] = lower[i];
+        // Diagonal Hessian of the Lagrangian: 1 − λᵀ d²wᵢ/dτᵢ² (the force curves' curvature,
+        // by differences of the tangents), kept positive; without it the iteration can cycle
+        // near strongly curved (slack-ish) cables.
+        let mut hess = vec![1.0; m];
+        // Only once the plain iteration has not converged in two steps: it costs a second
+        // curve solve per cable, and mildly curved robots converge in 2–4 steps without it.
+        let curvature = if iterations >= 3 {
+            lambda.as_ref()
+        } else {
+            None
+        };
+        if let Some(lam) = curvature {
+            for i in 0..m {
                 let s = &pts[i].state;
-                pts[i] = curve(i, tau[i], Some((s.fx, s.fz, s.cable.l0)))
-                    .or_else(|_| curve(i, tau[i], None))?;
+                let t = &pts[i].tangent;
+                let dt = 1e-6 * tau[i].max(1e-3);
+                let start = (s.fx + dt * t[0], s.fz + dt * t[1], s.cable.l0 + dt * t[2]);
+                if let Ok(p2) = curve(i, tau[i] + dt, Some(start)) {
+                    let g = &geo[i];
+                    let d1 = column(robot, &(-g.plane.to_world(t[0], t[1])), &g.lever);
+                    let t2 = &p2.tangent;
+                    let d2 = column(robot, &(-g.plane.to_world(t2[0], t2[1])), &g.lever);
+                    let curv = (d2 - d1) / dt;
+                    hess[i] = (1.0 - lam.dot(&curv)).max(0.05);
+                }
             }
+        }
+        let qp = tension_qp(robot, &lower, &a, &bl, &slope, &rhs, &hess, tau.as_slice())?;
+        let y = qp.y;
+        lambda = Some(qp.lambda);
+        bounds = (qp.lo, qp.hi);
+        // Step along y − τ, halving while a curve point cannot be solved.
+        let dir = &y - &tau;
+        let mut alpha = 1.0;
+        let mut new_pts = None;
+        for _ in 0..30 {
+            let trial: Result<Vec<CurvePoint>, CdprError> = (0..m)
+                .map(|i| {
+                    let s = &pts[i].state;
+                    let t = tau[i] + alpha * dir[i];
+                    let d = t - tau[i];
+                    let start = (
+                        s.fx + d * pts[i].tangent[0],
+                        s.fz + d * pts[i].tangent[1],
+                        s.cable.l0 + d * pts[i].tangent[2],
+                    );
+                    curve(i, t, Some(start)).or_else(|_| curve(i, t, None))
+                })
+                .collect();
+            match trial {
+                Ok(p) => {
+                    new_pts = Some(p);
+                    break;
+                }
+                Err(e) if alpha < 1e-6 => return Err(e),
+                Err(_) => alpha *= 0.5,
+            }
+            if alpha == 0.5 {
+                // The full step failed: a cable asked for a tension below its catenary's
+                // minimum raises its lower bound to it, and the QP is solved again.
+                let mut changed = false;
+                for i in 0..m {
+                    if y[i] < tau[i] && curve(i, y[i], None).is_err() {
+                        changed |= raise(i, &mut lower)?;
+                    }
+                }
+                if changed {
+                    break;
+                }
+            }
+        }
+        let Some(p) = new_pts else {
+            if alpha == 0.5 {
+                continue; // bounds raised: re-solve the QP from the same point
+            }
+            break;
+        };
+        pts = p;
+        tau += &dir * alpha;
+
+        let cables: Vec<CableStatics> = (0..m)
+            .map(|i| catenary_cable(&geo[i], &pts[i].state))
+            .collect();
+        let res = residual_norm(robot, &wrench_residual(&cables, &ext));
+        let step = alpha * dir.amax();
+        if res <= opts.rtol * scale && step <= 1e-10 * tau.amax().max(scale) {
+            converged = true;
+            break;
         }
     }
     let cables: Vec<CableStatics> = (0..m)
@@ -752,29 +731,22 @@ pub fn inverse_from(
 /// random R8/fc8 poses did.
 pub const KNEE_MARGIN: f64 = 1.05;
 
-/// A cable whose solved tension at B is below this multiple of [`knee_estimate`] has its
-/// lowest catenary tension computed exactly ([`min_tension`]) after the solve, so that the
-/// lower bound `max(tension_min, KNEE_MARGIN × knee)` holds whatever path the iteration took
-/// (the estimate is never below the knee on the spans tested, 1.0–1.9 times it; elasticity,
-/// which it ignores, lowers the knee by about τ/EA, so 1.1 is a wide margin).
-pub const KNEE_CHECK: f64 = 1.1;
-
-/// Half-span parameters `u = x/(2a)` at which [`knee_estimate`] evaluates the catenary: a
-/// geometric grid from 0.1 to 40 (`u ≈ 1.2` is the level span's optimum; steep spans with B
-/// far below A have theirs at large `u`, the vertex near B).
+/// Half-span parameters `u = x/(2a)` of the grid [`inextensible_knee`] starts from (`u ≈ 1.2`
+/// is a level span's optimum; steep spans with B far below A have theirs at large `u`).
 const KNEE_U: [f64; 14] = [
     0.1, 0.16, 0.25, 0.4, 0.63, 1.0, 1.2, 1.6, 2.5, 4.0, 6.3, 10.0, 16.0, 40.0,
 ];
 
-/// The least tension at B over a grid of inextensible catenaries through the two ends of
-/// `plane` [N], cable weight `weight` [N/m]: an upper bound of the lowest tension at B an
-/// inextensible cable can have over all lengths (its knee), and close to the elastic cable's
-/// ([`min_tension`]) when `τ ≪ EA`; on horizontal spans of 0.2–20 m and vertical ones from
-/// −20 to +12 m it is 1.0–1.9 times [`min_tension`] (a `statics` test). Closed form for each grid value `u = x/(2a)`:
-/// with `y = a cosh((s − s0)/a)`, `τ_B = w a cosh(μ + u)`, `sinh μ = z/(2a sinh u)`
-/// (Irvine 1981, §1.3).
+/// The lowest tension at B [N] of an inextensible catenary of weight `weight` [N/m] through the
+/// two ends of `plane`, over all lengths: the knee of the force curve without elasticity.
+///
+/// Closed form along the family: with `y = a cosh((s − s0)/a)` and `u = x/(2a)`, the tension at
+/// B is `τ_B(u) = w a cosh(μ + u)`, `sinh μ = z/(2a sinh u)` (Irvine 1981, §1.3), minimised over
+/// `u` on a grid then by golden sections in `ln u` (relative width 1e-9; `τ_B` is stationary
+/// there). Vertical spans: 0 hanging, `w |z|` standing. The elastic cable's knee
+/// ([`min_tension`]) lies below it by about `τ/EA` (a test measures 1e-6 on the example cables).
 #[must_use]
-pub fn knee_estimate(plane: &CablePlane, weight: f64) -> f64 {
+pub fn inextensible_knee(plane: &CablePlane, weight: f64) -> f64 {
     let (x, z) = (plane.x, plane.z);
     if weight == 0.0 || (x == 0.0 && z < 0.0) {
         return 0.0;
@@ -782,10 +754,40 @@ pub fn knee_estimate(plane: &CablePlane, weight: f64) -> f64 {
     if x == 0.0 {
         return weight * z.abs();
     }
-    KNEE_U
+    let f = |ln_u: f64| catenary_end_tension(x, z, weight, ln_u.exp());
+    let (k, _) = KNEE_U
         .iter()
-        .map(|&u| catenary_end_tension(x, z, weight, u))
-        .fold(f64::INFINITY, f64::min)
+        .enumerate()
+        .map(|(k, &u)| (k, f(u.ln())))
+        .fold(
+            (0, f64::INFINITY),
+            |best, (k, v)| if v < best.1 { (k, v) } else { best },
+        );
+    let mut lo = KNEE_U[k.saturating_sub(1)].ln();
+    let mut hi = KNEE_U[(k + 1).min(KNEE_U.len() - 1)].ln();
+    if k == 0 {
+        lo -= 3.0;
+    }
+    if k == KNEE_U.len() - 1 {
+        hi += 3.0;
+    }
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut fc, mut fd) = (f(c), f(d));
+    while hi - lo > 1e-9 {
+        if fc < fd {
+            hi = d;
+            (d, fd) = (c, fc);
+            c = hi - g * (hi - lo);
+            fc = f(c);
+        } else {
+            lo = c;
+            (c, fc) = (d, fd);
+            d = lo + g * (hi - lo);
+            fd = f(d);
+        }
+    }
+    fc.min(fd)
 }
 
 /// Tension at B [N] of the inextensible catenary with `u = x/(2a)` through spans `(x, z)`.
@@ -795,20 +797,22 @@ fn catenary_end_tension(x: f64, z: f64, weight: f64, u: f64) -> f64 {
     weight * a * (mu + u).cosh()
 }
 
-/// Whether a cable at tension `tau` at B may lie below `KNEE_CHECK × KNEE_MARGIN` × its knee:
-/// one catenary first (u = 1.2, an upper bound of the grid's least), the whole grid only
-/// when that does not settle it.
-fn near_knee(plane: &CablePlane, weight: f64, tau: f64) -> bool {
-    let limit = KNEE_CHECK * KNEE_MARGIN;
-    if plane.x > 0.0 && tau >= limit * catenary_end_tension(plane.x, plane.z, weight, 1.2) {
-        return false;
+/// Lowest admissible tension at B of a cable [N]: `tension_min`, raised to `KNEE_MARGIN ×` the
+/// [`inextensible_knee`] when it lies below it; a function of the pose alone
+/// (docs/statics.md#the-knee-margin). One catenary first (`u = 1.2`, above the knee) settles
+/// most cables without the minimisation.
+fn lowest_tension(plane: &CablePlane, weight: f64, tension_min: f64) -> f64 {
+    if plane.x > 0.0
+        && tension_min >= KNEE_MARGIN * catenary_end_tension(plane.x, plane.z, weight, 1.2)
+    {
+        return tension_min;
     }
-    tau < limit * knee_estimate(plane, weight)
+    tension_min.max(KNEE_MARGIN * inextensible_knee(plane, weight))
 }
 
 /// The lowest tension at B that a cable spanning `plane` can have, over all unstrained lengths
 /// (longer cables hang deeper and B carries more of their weight), by Illinois regula falsi on
-/// `dτ_B/dl0 = 0`.
+/// `dτ_B/dl0 = 0` to a relative width of 1e-7 in `l0` (τ_B is stationary there).
 ///
 /// # Errors
 /// [`CdprError::NotConverged`] if the minimum cannot be bracketed.
@@ -826,9 +830,17 @@ pub fn min_tension(
     if x == 0.0 {
         return Ok(weight * chord); // standing vertical: carries its own weight
     }
+    // Each solve starts from the forces of the last one (the l0 change between calls is small
+    // once the bracket closes in); the first from the default start.
+    let last = std::cell::Cell::new(None::<(f64, f64)>);
+    let evals = std::cell::Cell::new(0u32);
     let slope = |l0: f64| -> Result<(f64, f64), CdprError> {
+        evals.set(evals.get() + 1);
         let cable = Cable::new(l0, weight, ea)?;
-        let s = solve_from(x, z, &cable, opts, None)?.state;
+        let sol = solve_from(x, z, &cable, opts, last.get())
+            .or_else(|_| solve_from(x, z, &cable, opts, None))?;
+        let s = sol.state;
+        last.set(Some((s.fx, s.fz)));
         let df = -s
             .flexibility()
             .try_inverse()
@@ -838,7 +850,7 @@ pub fn min_tension(
     };
     let not_found = || CdprError::NotConverged {
         what: "lowest catenary tension".into(),
-        iterations: 0,
+        iterations: evals.get(),
         residual: f64::NAN,
     };
     let mut a = chord;
@@ -887,7 +899,8 @@ pub fn min_tension(
             }
             side = 1;
         }
-        if (b - a) <= 1e-10 * b {
+        // τ_B is stationary at the knee, so an l0 within 1e-7 gives τ_B to about 1e-14.
+        if (b - a) <= 1e-7 * b {
             return Ok(slope(0.5 * (a + b))?.1);
         }
     }

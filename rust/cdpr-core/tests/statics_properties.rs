@@ -196,10 +196,10 @@ fn infeasible_pose_names_the_bounds() {
 }
 
 #[test]
-fn knee_estimate_bounds_the_lowest_tension_from_above() {
+fn inextensible_knee_is_the_elastic_knee_within_the_stretch() {
     use cdpr_core::catenary::{CablePlane, SolveOptions};
-    use cdpr_core::statics::{knee_estimate, min_tension};
-    let mut ratios = Vec::new();
+    use cdpr_core::statics::{inextensible_knee, min_tension};
+    let mut worst: f64 = 0.0;
     for k in 0..400 {
         let x = 0.2 + (k % 20) as f64;
         let z = -20.0 + (k / 20) as f64 * 1.6;
@@ -210,16 +210,24 @@ fn knee_estimate_bounds_the_lowest_tension_from_above() {
             z,
         };
         for (w, ea) in [(1.0, 1e5), (10.0, 1e6), (0.5, 2e4)] {
-            let exact = min_tension(&plane, w, ea, &SolveOptions::default()).unwrap();
-            ratios.push(knee_estimate(&plane, w) / exact);
+            let elastic = min_tension(&plane, w, ea, &SolveOptions::default()).unwrap();
+            let rigid = inextensible_knee(&plane, w);
+            // Stretch lightens the cable per stretched length: the elastic knee is lower, by
+            // about the strain τ/EA, τ up to τ_B + w × the span along the cable.
+            let stretch = (rigid + w * x.hypot(z)) / ea;
+            assert!(
+                elastic <= rigid * (1.0 + 1e-9),
+                "x {x} z {z}: {elastic} > {rigid}"
+            );
+            assert!(
+                rigid - elastic <= 3.0 * stretch * rigid,
+                "x {x} z {z}: {elastic} vs {rigid}"
+            );
+            worst = worst.max((rigid - elastic) / rigid);
         }
     }
-    let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = ratios.iter().copied().fold(0.0, f64::max);
-    // An upper bound (elasticity only lowers the knee, by about τ/EA) and never loose by more
-    // than 2 (measured 1.0000–1.91 on this grid).
-    assert!(lo >= 1.0 - 1e-9, "estimate below the knee: {lo}");
-    assert!(hi < 2.0, "estimate too loose: {hi}");
+    // The 5 % knee margin covers it many times over.
+    assert!(worst < 0.05 / 4.0, "{worst}");
 }
 
 #[test]
