@@ -15,7 +15,9 @@ Sizes from the command line are limited, checked before anything is computed: at
 (``--max-modes``); frequencies at most :data:`~cdpr_fast.analysis.MAX_FREQUENCY_HZ` (10⁶ Hz) and
 grid coordinates within ±:data:`~cdpr_fast.workspace.MAX_COORDINATE` (10⁶ m).
 
-Subcommands: ``statics``, ``stiffness``, ``modes``, ``frf``, ``workspace``, ``report``.
+Subcommands: ``statics``, ``stiffness``, ``modes``, ``frf``, ``workspace``, ``report``,
+``trajectory``; where they take a robot file, the name of a bundled robot (``cogiro``, ``r8``,
+...) works too. ``examples`` lists the bundled robots.
 
 This module only parses arguments and prints: the numbers come from :mod:`cdpr_fast.analysis`
 (re-exported here: :func:`statics_data`, :func:`modes_data`, ...), the report from
@@ -39,7 +41,7 @@ from typing import Any, NoReturn, TextIO
 
 import numpy as np
 
-from . import __version__
+from . import __version__, examples
 from .analysis import (
     MAX_FREQUENCIES,
     MAX_FREQUENCY_HZ,
@@ -719,6 +721,11 @@ def _robot_text(path: str) -> str | None:
     """The robot file's text, echoed in the report (None if it cannot be read again)."""
     try:
         return Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        try:
+            return examples.text(path)
+        except InvalidInputError:
+            return None
     except (OSError, UnicodeDecodeError):
         return None
 
@@ -868,6 +875,39 @@ OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
 """Extra options of each subcommand (on top of ``robot``, ``--pose`` and ``--json``)."""
 
 
+def _cmd_examples(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    """The bundled robots: name, cables, platform kind and mass."""
+    rows = []
+    for name in examples.names():
+        robot = Robot.example(name)
+        rows.append([name, robot.name, robot.m, robot.platform.kind, robot.platform.mass])
+    data = {
+        "examples": [
+            {"name": r[0], "robot": r[1], "cables": r[2], "platform": r[3], "mass": r[4]}
+            for r in rows
+        ]
+    }
+    head = ["name", "robot", "cables", "platform", "mass [kg]"]
+    text = _table(head, rows, ".6g") + "\nuse a name where a robot file is expected"
+    return data, text
+
+
+def _opts_examples(p: argparse.ArgumentParser) -> None:
+    del p  # no options of its own
+
+
+Tool = Callable[[argparse.Namespace], tuple[dict[str, Any], str]]
+
+TOOLS: dict[str, tuple[str, Tool]] = {
+    "examples": ("list the robots bundled with the package (usable by name)", _cmd_examples),
+}
+"""Subcommands that take no robot and pose."""
+
+TOOL_OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
+    "examples": _opts_examples,
+}
+
+
 _NEGATIVE_NUMBER = re.compile(
     r"^-(?:(?:\d+\.?\d*|\.\d+)(?:e[+-]?\d+)?|inf|infinity|nan)$", re.IGNORECASE
 )
@@ -903,7 +943,11 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, (help_text, _) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
-        p.add_argument("robot", help="robot description (TOML)")
+        p.add_argument(
+            "robot",
+            help="robot description (TOML file), or a bundled robot by name (see "
+            "'cdpr-fast examples')",
+        )
         p.add_argument(
             "--pose",
             type=float,
@@ -914,6 +958,10 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--json", action="store_true", help="print machine-readable JSON")
         if name in OPTIONS:
             OPTIONS[name](p)
+    for name, (help_text, _) in TOOLS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        p.add_argument("--json", action="store_true", help="print machine-readable JSON")
+        TOOL_OPTIONS[name](p)
     return parser
 
 
@@ -947,9 +995,12 @@ def _run(argv: Sequence[str] | None) -> int:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            robot = Robot.from_toml(args.robot)
-            pose = _pose(robot, args.pose)
-            data, text = COMMANDS[args.command][1](robot, pose, args)
+            if args.command in TOOLS:
+                data, text = TOOLS[args.command][1](args)
+            else:
+                robot = Robot.load(args.robot)
+                pose = _pose(robot, args.pose)
+                data, text = COMMANDS[args.command][1](robot, pose, args)
             out = json.dumps(jsonable(data), indent=1) if args.json else text
     except (CdprError, OSError) as exc:
         print(_one_line(f"cdpr-fast {args.command}: error: {exc}"), file=sys.stderr)

@@ -729,6 +729,63 @@ class Robot(_Record):
         return cls.from_toml_string(raw, source=source)
 
     @classmethod
+    def example(cls, name: str) -> Robot:
+        """One of the robots bundled with the package (``cdpr_fast.examples``).
+
+        Parameters
+        ----------
+        name : str
+            ``"cogiro"``, ``"r8"``, ``"fc8"`` or ``"camera4"`` (see
+            :func:`cdpr_fast.examples.names`); case-insensitive.
+
+        Returns
+        -------
+        Robot
+            The robot of the bundled file, read from the installed package (works from any
+            directory).
+
+        Raises
+        ------
+        InvalidInputError
+            If no bundled robot has that name (the message lists them).
+        """
+        from .examples import text
+
+        key = name.lower().removesuffix(".toml") if isinstance(name, str) else name
+        return cls.from_toml_string(text(name), source=f"cdpr_fast.examples/{key}.toml")
+
+    @classmethod
+    def load(cls, robot: str | os.PathLike[str]) -> Robot:
+        """A robot file, or a bundled robot by name when no such file exists.
+
+        Parameters
+        ----------
+        robot : str or os.PathLike
+            Path of a TOML robot file; a name of :func:`cdpr_fast.examples.names` (e.g.
+            ``"cogiro"``) is the bundled robot unless a file of that name exists.
+
+        Returns
+        -------
+        Robot
+
+        Raises
+        ------
+        InvalidInputError, InvalidConfigError
+            As :meth:`from_toml` (the not-found message lists the bundled names).
+        """
+        from .examples import names
+
+        source = path_argument("robot", robot, "Robot.from_toml_string")
+        if not Path(source).exists() and source.lower().removesuffix(".toml") in names():
+            return cls.example(source)
+        try:
+            return cls.from_toml(source)
+        except InvalidConfigError as exc:
+            if Path(source).exists():
+                raise
+            raise InvalidConfigError(f"{exc} (or a bundled robot: {', '.join(names())})") from None
+
+    @classmethod
     def from_toml_string(cls, text: str | bytes, *, source: str = "<string>") -> Robot:
         """Parse a robot description from TOML text.
 
