@@ -17,7 +17,8 @@ grid coordinates within ±:data:`~cdpr_fast.workspace.MAX_COORDINATE` (10⁶ m).
 
 Subcommands: ``statics``, ``stiffness``, ``modes``, ``frf``, ``workspace``, ``report``,
 ``trajectory``; where they take a robot file, the name of a bundled robot (``cogiro``, ``r8``,
-...) works too. ``examples`` lists the bundled robots.
+...) works too. ``examples`` lists the bundled robots; ``caspr`` imports a CASPR model into a
+robot file (docs/caspr.md).
 
 This module only parses arguments and prints: the numbers come from :mod:`cdpr_fast.analysis`
 (re-exported here: :func:`statics_data`, :func:`modes_data`, ...), the report from
@@ -896,15 +897,64 @@ def _opts_examples(p: argparse.ArgumentParser) -> None:
     del p  # no options of its own
 
 
+def _cmd_caspr(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    """Import a CASPR model (a folder, or the bodies and cables files) into a robot file."""
+    material: dict[str, float] = {}
+    for key in ("linear_density", "axial_stiffness", "youngs_modulus", "diameter", "area"):
+        value = getattr(args, key)
+        if value is not None:
+            material[key] = value
+    files = list(args.files)
+    if len(files) not in (1, 2):
+        raise InvalidInputError.of(
+            "files", f"expected a CASPR model folder or the bodies and cables files, got {files}"
+        )
+    robot = Robot.from_caspr(
+        files[0], files[1] if len(files) == 2 else None, cable=material, cable_set=args.cable_set
+    )
+    data: dict[str, Any] = {"robot": robot.name, "cables": list(robot.cable_names), "out": None}
+    text = (
+        f"{robot.name}: {robot.m} cables, {robot.platform.kind} platform of "
+        f"{robot.platform.mass:g} kg"
+    )
+    if args.out is not None:
+        if args.out.exists() and not args.overwrite:
+            raise InvalidInputError.of("--out", f"{args.out} exists (use --overwrite)")
+        robot.to_toml(args.out)
+        data["out"] = str(args.out)
+        text += f"\nwrote {args.out}"
+    else:
+        text += "\n" + robot.to_toml_string()
+    return data, text
+
+
+def _opts_caspr(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "files", nargs="+", help="a CASPR model folder, or its *_bodies.xml and *_cables.xml"
+    )
+    p.add_argument("--cable-set", help="the cable set (default: the file's default_cable_set)")
+    p.add_argument(
+        "--linear-density", type=float, required=True, help="cable mass per metre [kg/m]"
+    )
+    p.add_argument("--axial-stiffness", type=float, help="cable EA [N]")
+    p.add_argument("--youngs-modulus", type=float, help="E [Pa] (with --diameter or --area)")
+    p.add_argument("--diameter", type=float, help="cable diameter [m]")
+    p.add_argument("--area", type=float, help="cable cross-section [m²]")
+    p.add_argument("--out", type=Path, help="write the robot file (TOML); default: print it")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
+
+
 Tool = Callable[[argparse.Namespace], tuple[dict[str, Any], str]]
 
 TOOLS: dict[str, tuple[str, Tool]] = {
     "examples": ("list the robots bundled with the package (usable by name)", _cmd_examples),
+    "caspr": ("import a CASPR model (XML) into a robot file, with the cable material", _cmd_caspr),
 }
 """Subcommands that take no robot and pose."""
 
 TOOL_OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
     "examples": _opts_examples,
+    "caspr": _opts_caspr,
 }
 
 

@@ -729,6 +729,55 @@ class Robot(_Record):
         return cls.from_toml_string(raw, source=source)
 
     @classmethod
+    def from_caspr(
+        cls,
+        bodies_xml: str | os.PathLike[str],
+        cables_xml: str | os.PathLike[str] | None = None,
+        *,
+        cable: Mapping[str, Any],
+        cable_set: str | None = None,
+    ) -> Robot:
+        """Import a CASPR model: a single-body spatial or point-mass robot (docs/caspr.md).
+
+        Parameters
+        ----------
+        bodies_xml : str or os.PathLike
+            CASPR's ``<Name>_bodies.xml``, or a CASPR model folder (then ``cables_xml`` is
+            omitted and the folder's ``*_bodies.xml`` and ``*_cables.xml`` are read).
+        cables_xml : str or os.PathLike, optional
+            CASPR's ``<Name>_cables.xml``.
+        cable : mapping
+            The cable material, required (CASPR's cables are ideal: no mass, no stiffness):
+            ``linear_density`` [kg/m] and ``axial_stiffness`` [N], or ``youngs_modulus`` [Pa]
+            with ``diameter`` [m] or ``area`` [m²] (or with each cable's CASPR
+            ``<diameter>``). Recorded in the robot (``cable_defaults`` of :meth:`to_toml`).
+        cable_set : str, optional
+            The cable set to read (default: the file's ``default_cable_set``).
+
+        Returns
+        -------
+        Robot
+            Named after the files (``CoGiRo_bodies.xml`` → ``"CoGiRo"``), with the joint's
+            ``q_initial`` as home pose, CASPR's ``force_min``/``force_max`` as tension bounds,
+            gravity 9.81 m/s².
+
+        Raises
+        ------
+        InvalidConfigError
+            A missing or malformed file, or an element that cannot be represented (several
+            links, another joint, an actuated joint, a cable type other than ideal, a pulley),
+            naming the element.
+        InvalidInputError
+            A missing or unknown material key (``field`` ``cable.<key>``).
+        """
+        from .caspr import model_files, read_model
+
+        if cables_xml is None:
+            bodies_xml, cables_xml, _ = model_files(bodies_xml)
+        data = read_model(bodies_xml, cables_xml, cable=cable, cable_set=cable_set)
+        return cls.from_dict(data, source=f"{Path(cables_xml).name} (CASPR, cable=)")
+
+    @classmethod
     def example(cls, name: str) -> Robot:
         """One of the robots bundled with the package (``cdpr_fast.examples``).
 
