@@ -1255,6 +1255,7 @@ def bench_sweep(cfg: Config) -> SectionResult:
         "+ pose error": ("statics", "pose_error"),
         "+ frequency": ("statics", "frequency"),
         "+ stiffness + frequency": ("statics", "stiffness", "frequency"),
+        "+ platform frequency": ("statics", "platform_frequency"),
     }
     runs: dict[str, tuple[Any, dict[str, Any]]] = {
         "all": (grid, {}),
