@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from cdpr_fast import InfeasiblePoseError, Robot
@@ -131,11 +133,6 @@ def test_box_vertices_suffice_for_straight_cables() -> None:
     assert check.pose_failure_rate == 0.0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the core's spring-model QP reports 'infeasible' at isolated poses between feasible "
-    "ones near CoGiRo's boundary (docs/feasible-workspace.md#known-limits)",
-)
 def test_spring_feasibility_along_a_ray_is_one_interval() -> None:
     robot = Robot.example("cogiro")
     d = fz.ray_directions(24)[9]
@@ -144,3 +141,11 @@ def test_spring_feasibility_along_a_ray_is_one_interval() -> None:
     poses[:, :3] += s[:, None] * d
     ok = fz.feasibility(robot, poses, model="spring").feasible
     assert np.count_nonzero(np.diff(ok.astype(int))) == 1
+    # The QP once returned points with an active lower bound drifted far below it (down to
+    # -110 N) as solutions between infeasible poses: every solved pose respects its bounds.
+    for model in ("spring", "catenary"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            st = inverse_statics_batch(robot, poses, model=model)
+        tmin = np.array([c.tension_min for c in robot.cables])
+        assert (st.tensions[st.success] >= tmin * (1 - 1e-9)).all(), model

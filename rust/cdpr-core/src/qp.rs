@@ -23,7 +23,8 @@ pub enum QpError {
         /// Indices of the inequalities active at that moment.
         active: Vec<usize>,
     },
-    /// The iteration limit was reached (cycling through round-off).
+    /// The iteration limit was reached (cycling through round-off), or round-off left the
+    /// final point off an active constraint or the equalities (nearly dependent normals).
     IterationLimit,
 }
 
@@ -148,6 +149,18 @@ pub fn min_norm(
             }
         }
         let Some((p, _)) = pick else {
+            // The active constraints are held by projections onto the complement of their
+            // normals; when those are nearly dependent (a pose on the workspace boundary) the
+            // projection loses accuracy and an active bound can drift far from equality. Such
+            // a point is not a solution: reported as the method failing, never returned.
+            let drifted = active
+                .iter()
+                .any(|&j| (c.row(j) * &y)[0] - d[j] < -1e3 * scale(j, &y));
+            let residual = (a * &y - b).amax();
+            let size = b.amax() + a.amax() * y.amax();
+            if drifted || residual.is_nan() || residual > 1e-9 * size.max(f64::MIN_POSITIVE) {
+                return Err(QpError::IterationLimit);
+            }
             return Ok(QpSolution {
                 y,
                 active,
