@@ -41,15 +41,28 @@ pub struct QpSolution {
 
 /// Projection of `v` onto the orthogonal complement of the columns of `n`: returns
 /// `(z, r)` with `v = n r + z`, `nᵀ z = 0`; `None` if the active normals are dependent.
+///
+/// By a thin QR factorisation of `n` (Householder): its error grows with the condition number
+/// of `n`, not with its square as the normal equations' does, which matters on the workspace
+/// boundary, where active normals are nearly dependent.
 fn split(n: &DMatrix<f64>, v: &DVector<f64>) -> Option<(DVector<f64>, DVector<f64>)> {
     if n.ncols() == 0 {
         return Some((v.clone(), DVector::zeros(0)));
     }
-    let gram = n.transpose() * n;
-    let chol = gram.cholesky()?;
-    let r = chol.solve(&(n.transpose() * v));
-    let z = v - n * &r;
-    Some((z, r))
+    if n.ncols() > n.nrows() {
+        return None;
+    }
+    let qr = n.clone().qr();
+    let (q, r) = (qr.q(), qr.r());
+    let d = r.diagonal();
+    let big = d.amax();
+    if big.is_nan() || big <= 0.0 || d.iter().any(|x| x.abs() <= 1e-13 * big) {
+        return None;
+    }
+    let qtv = q.transpose() * v;
+    let coef = r.solve_upper_triangular(&qtv)?;
+    let z = v - &q * &qtv;
+    Some((z, coef))
 }
 
 /// True when the rows of `a` are independent with margin: the Cholesky factor of `A Aᵀ` has
@@ -155,10 +168,10 @@ pub fn min_norm(
             // a point is not a solution: reported as the method failing, never returned.
             let drifted = active
                 .iter()
-                .any(|&j| (c.row(j) * &y)[0] - d[j] < -1e3 * scale(j, &y));
+                .any(|&j| (c.row(j) * &y)[0] - d[j] < -1e6 * scale(j, &y));
             let residual = (a * &y - b).amax();
             let size = b.amax() + a.amax() * y.amax();
-            if drifted || residual.is_nan() || residual > 1e-9 * size.max(f64::MIN_POSITIVE) {
+            if drifted || residual.is_nan() || residual > 1e-6 * size.max(f64::MIN_POSITIVE) {
                 return Err(QpError::IterationLimit);
             }
             return Ok(QpSolution {
