@@ -432,6 +432,29 @@ fn catenary_cable(g: &Geometry, s: &State) -> CableStatics {
 /// model: from that start, sequential QPs on the force curves `τ ↦ (fx, fz, l0)` of the cables
 /// (each point an exact catenary solve), to a KKT point of the sag-aware problem.
 ///
+/// ```
+/// use cdpr_core::robot::{examples::r8, Pose};
+/// use cdpr_core::state::{residual_vector, Load, Model};
+/// use cdpr_core::statics::{forward, inverse, StaticsOptions};
+/// use cdpr_core::stiffness::{cartesian, StiffnessModel};
+/// use nalgebra::Vector3;
+/// let robot = r8(0.1);
+/// let pose = Pose::new(Vector3::new(0.2, -0.1, 1.2), Vector3::zeros())?;
+/// let opts = StaticsOptions::default();
+/// let st = inverse(&robot, &pose, Model::Catenary, &Load::default(), &opts)?;
+/// // In equilibrium under the 10 kg platform's weight, every cable within its bounds.
+/// assert!(residual_vector(&robot, &st).norm() < 1e-9 * 98.1);
+/// assert!(st.cables.iter().all(|c| c.tension_platform >= 1.0 - 1e-9));
+/// // Holding these unstrained lengths, the forward problem returns to the pose.
+/// let l0: Vec<f64> = st.cables.iter().map(|c| c.l0).collect();
+/// let fw = forward(&robot, &l0, Model::Catenary, &Load::default(), &pose, &opts)?;
+/// assert!(fw.pose.error(&pose).norm() < 1e-9);
+/// // The 6×6 restoring stiffness there is symmetric.
+/// let k = cartesian(&robot, &st, StiffnessModel::Catenary)?;
+/// assert!((&k - k.transpose()).norm() < 1e-9 * k.norm());
+/// # Ok::<(), cdpr_core::CdprError>(())
+/// ```
+///
 /// # Errors
 /// [`CdprError::Infeasible`] naming the cables and bounds, [`CdprError::InvalidInput`] for a
 /// pose with a coincident attachment, [`CdprError::Slack`] or [`CdprError::NotConverged`].

@@ -404,6 +404,19 @@ fn initial_force(x: f64, z: f64, cable: &Cable) -> (f64, f64) {
 /// to the chord) and the force step (relative to `max(w l0, τ_B)`). An exactly vertical cable
 /// (`x = 0`) is solved in closed form.
 ///
+/// ```
+/// use cdpr_core::catenary::{endpoint, solve, Cable, SolveOptions};
+/// // 10 m of 1 N/m cable, EA = 1e6 N, B at 8 m across and 2 m up from A.
+/// let cable = Cable::new(10.0, 1.0, 1e6)?;
+/// let sol = solve(8.0, 2.0, &cable, &SolveOptions::default())?;
+/// // The end force found puts B back where asked (the forward map, `endpoint`).
+/// let b = endpoint(sol.state.fx, sol.state.fz, &cable)?;
+/// assert!((b[0] - 8.0).abs() < 1e-10 && (b[1] - 2.0).abs() < 1e-10);
+/// // The vertical forces at the two ends differ by the cable weight w l0.
+/// assert!((sol.state.fz - sol.state.fa - 10.0).abs() < 1e-12);
+/// # Ok::<(), cdpr_core::CdprError>(())
+/// ```
+///
 /// # Errors
 /// - [`CdprError::InvalidInput`] naming `x`, `z`, `l0`, `weight` or `ea` (also for coincident
 ///   end points, `x < 0`).
