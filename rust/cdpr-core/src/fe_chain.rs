@@ -82,11 +82,19 @@ impl FeCable {
                 Some(s) => a - s,
                 None => a,
             };
-            count = count.saturating_add(negatives3(&d));
+            // One symmetric eigendecomposition gives both the pivot's negative count and its
+            // inverse: the cofactor inverse lost the axial digits next to a resonance of the
+            // leading nodes (pivots spanning EA/l to ~0), so the count could go up and then down
+            // as ω rose past a pair of equal frequencies.
+            let eig = SymmetricEigen::new((d + d.transpose()) * 0.5);
+            count =
+                count.saturating_add(eig.eigenvalues.iter().filter(|&&v| v < 0.0).count() as u64);
+            let inv_diag = eig
+                .eigenvalues
+                .map(|v| if v == 0.0 { f64::INFINITY } else { 1.0 / v });
+            let dinv =
+                eig.eigenvectors * Matrix3::from_diagonal(&inv_diag) * eig.eigenvectors.transpose();
             // Coupling to the next node is −K_j: its Schur term K_j D⁻¹ K_j.
-            let dinv = d
-                .try_inverse()
-                .unwrap_or_else(|| Matrix3::from_element(f64::INFINITY));
             schur = Some(self.k[j] * dinv * self.k[j]);
         }
         let a_b = self.k[n - 1] - Matrix3::identity() * (self.mass[n - 1] * w2);
@@ -96,13 +104,4 @@ impl FeCable {
         };
         (kb, count)
     }
-}
-
-fn negatives3(m: &Matrix3<f64>) -> u64 {
-    let s = (m + m.transpose()) * 0.5;
-    SymmetricEigen::new(s)
-        .eigenvalues
-        .iter()
-        .filter(|&&v| v < 0.0)
-        .count() as u64
 }

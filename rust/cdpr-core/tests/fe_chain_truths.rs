@@ -90,9 +90,9 @@ fn taut_string_frequencies_are_the_lumped_string_closed_form() {
         let below = truth.iter().filter(|&&t| t < w).count() as u64;
         assert_eq!(chain.condensed(w).1, below, "count at ω = {w}");
     }
-    // The first transverse pair and the first axial mode by bisection of the count (the higher
-    // pairs hit the pivot bug of the ignored test below).
-    for n in 1..=1 {
+    // The first six transverse pairs and the first axial mode by bisection of the count (the
+    // pairs above the first once hit a pivot-inverse bug: see the test of monotone counts).
+    for n in 1..=6 {
         let w = kth_frequency(&chain, 2 * n as u64 - 1, 10.0 * truth[0] * n as f64);
         let t = lumped(T / le, n);
         // Bisection to 1e-14 and a Sylvester count of a well-conditioned chain: measured < 1e-13.
@@ -208,8 +208,8 @@ fn zero_elements_is_an_input_error() {
     let err = FeCable::new(&cs, RHO, 0).unwrap_err();
     assert!(err.to_string().starts_with("elements = 0"), "{err}");
 }
+
 #[test]
-#[ignore = "bug: FeCable::condensed inverts nearly singular 3x3 pivots with the cofactor formula (try_inverse); at a frequency where a leading sub-chain resonates (here node 7 of 16 at the second string mode) the axial part of the Schur term loses ~all digits and a later axial pivot turns negative, so the clamped count is 5 instead of 4 just above a degenerate pair (non-monotone)"]
 fn clamped_count_is_monotone_next_to_a_degenerate_pair() {
     // 1e-8 above the second transverse pair of the 16-element string (310.5954014 rad/s, the
     // lumped closed form) the count of modes below is 4 (two pairs), as a dense eigen solve of
