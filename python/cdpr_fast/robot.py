@@ -29,9 +29,10 @@ Robot files are TOML (read with :meth:`Robot.from_toml`, written with :meth:`Rob
     exit_point = [-2.0, -1.8, 3.0]      # m, world frame
     attachment = [-0.15, -0.15, 0.15]   # m, platform frame (omit for a point platform)
 
-Unknown keys are errors. Every error in a description is an
-:class:`~cdpr_fast.errors.InvalidConfigError` whose message names the file, the table and the
-field, e.g. ``r8.toml: cables[3].exit_point: expected 3 numbers, got [1.0, 2.0]`` (cable indices
+The file format is also a JSON Schema shipped in the package (:func:`json_schema`,
+docs/robot-file.md#json-schema), for editors. Unknown keys are errors. Every error in a
+description is an :class:`~cdpr_fast.errors.InvalidConfigError` whose message names the file,
+the table and the field, e.g. ``r8.toml: cables[3].exit_point: expected 3 numbers, got [1.0, 2.0]`` (cable indices
 start at 0, in file order). Booleans are not numbers (``mass = true`` is refused). An argument
 of the wrong kind (a path that is not a ``str`` or ``os.PathLike``, TOML text that is neither
 ``str`` nor UTF-8 ``bytes``) is an :class:`~cdpr_fast.errors.InvalidInputError` naming it.
@@ -41,6 +42,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import json
 import math
 import os
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
@@ -48,17 +50,27 @@ from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass, field
 from functools import cached_property
+from importlib import resources
 from pathlib import Path
 from typing import Any, BinaryIO, Literal, TypeVar
 
 import numpy as np
+import tomli_w
 from numpy.typing import NDArray
 
 from .errors import InvalidConfigError, InvalidInputError
 from .files import path_argument, write_whole
 from .pose import Pose
 
-__all__ = ["DEFAULT_GRAVITY", "Cable", "Platform", "PlatformKind", "Robot"]
+__all__ = [
+    "DEFAULT_GRAVITY",
+    "SCHEMA_RESOURCE",
+    "Cable",
+    "Platform",
+    "PlatformKind",
+    "Robot",
+    "json_schema",
+]
 
 FloatArray = NDArray[np.float64]
 PlatformKind = Literal["rigid", "point"]
@@ -75,6 +87,29 @@ SYMMETRY_RTOL = 1e-9
 ``max|I − Iᵀ|`` must not exceed it (then ``I`` is symmetrised) and the smallest eigenvalue must
 exceed it: a rigid platform's inertia is symmetric positive definite.
 """
+
+
+SCHEMA_RESOURCE = "robot.schema.json"
+"""File name of the robot file's JSON Schema in the package (``cdpr_fast/robot.schema.json``)."""
+
+
+def json_schema() -> dict[str, Any]:
+    """The JSON Schema (draft-07) of the robot file, as shipped in the package.
+
+    The schema checks the structure the loader checks (tables, required and unknown keys, types,
+    shapes, signs, the platform kind and the axial stiffness specification); the loader's checks
+    across values that JSON Schema cannot express are listed in
+    docs/robot-file.md#what-the-schema-cannot-check.
+
+    Returns
+    -------
+    dict
+        The parsed schema; its file is ``importlib.resources.files("cdpr_fast") /
+        "robot.schema.json"``.
+    """
+    text = resources.files(__package__ or "cdpr_fast").joinpath(SCHEMA_RESOURCE).read_text("utf-8")
+    schema: dict[str, Any] = json.loads(text)
+    return schema
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1220,7 +1255,7 @@ class _Loader:
 
 
 # ---------------------------------------------------------------------------------------------
-# TOML writer (only what robot files need: strings, floats, arrays, tables).
+# TOML writer: the layout and unit comments here, each scalar (escaping, exact floats) by tomli_w.
 # ---------------------------------------------------------------------------------------------
 
 _COMMENTS = {
@@ -1239,41 +1274,26 @@ _COMMENTS = {
 }
 
 
-def _toml_string(text: str) -> str:
-    out = ['"']
-    for ch in text:
-        if ch in '"\\':
-            out.append("\\" + ch)
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04X}")
-        else:
-            out.append(ch)
-    out.append('"')
-    return "".join(out)
+def _toml_literal(value: object) -> str:
+    """A TOML literal: scalars by ``tomli_w``, arrays laid out here.
 
-
-def _toml_value(value: object) -> str:
-    if isinstance(value, str):
-        return _toml_string(value)
-    if isinstance(value, float):
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
+    ``tomli_w`` escapes strings and writes floats exactly (and ``inf``); arrays are inline here,
+    a matrix one row a line, where ``tomli_w`` would put every number on its own line.
+    """
     if isinstance(value, list):
         if value and isinstance(value[0], list):
-            rows = ",\n".join("    " + _toml_value(r) for r in value)
-            return "[\n" + rows + ",\n]"
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise TypeError(f"cannot write {type(value).__name__} to a robot file")  # pragma: no cover
+            return "[\n" + "".join(f"    {_toml_literal(row)},\n" for row in value) + "]"
+        return "[" + ", ".join(_toml_literal(v) for v in value) + "]"
+    return tomli_w.dumps({"v": value})[len("v = ") :].rstrip("\n")
 
 
 def _toml_lines(table: Mapping[str, Any], section: str, *, comments: bool = True) -> list[str]:
     lines = []
     comment_section = "cables" if section == "cable_defaults" else section
     for key, value in table.items():
-        line = f"{key} = {_toml_value(value)}"
+        first, *rest = f"{key} = {_toml_literal(value)}".split("\n")
         comment = _COMMENTS.get((comment_section, key)) if comments else None
-        lines.append(f"{line}  # {comment}" if comment else line)
+        lines += [f"{first}  # {comment}" if comment else first, *rest]
     return lines
 
 
