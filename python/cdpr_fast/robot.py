@@ -32,8 +32,9 @@ Robot files are TOML (read with :meth:`Robot.from_toml`, written with :meth:`Rob
 The file format is also a JSON Schema shipped in the package (:func:`json_schema`,
 docs/robot-file.md#json-schema), for editors. Unknown keys are errors. Every error in a
 description is an :class:`~cdpr_fast.errors.InvalidConfigError` whose message names the file,
-the table and the field, e.g. ``r8.toml: cables[3].exit_point: expected 3 numbers, got [1.0, 2.0]`` (cable indices
-start at 0, in file order). Booleans are not numbers (``mass = true`` is refused). An argument
+the table and the field, e.g.
+``r8.toml: cables[3].exit_point: expected 3 numbers, got [1.0, 2.0]`` (cable indices start at 0,
+in file order). Booleans are not numbers (``mass = true`` is refused). An argument
 of the wrong kind (a path that is not a ``str`` or ``os.PathLike``, TOML text that is neither
 ``str`` nor UTF-8 ``bytes``) is an :class:`~cdpr_fast.errors.InvalidInputError` naming it.
 """
