@@ -216,7 +216,9 @@ def check_tolerance(name: str, value: float) -> float:
     return float(v)
 
 
-def report_failures(status: IntArray, what: str, *, stacklevel: int = 3) -> None:
+def report_failures(
+    status: IntArray, what: str, *, poses: ArrayLike | None = None, stacklevel: int = 3
+) -> None:
     """Emit one warning summarising the failed items of a batch (nothing if all succeeded).
 
     Parameters
@@ -225,6 +227,9 @@ def report_failures(status: IntArray, what: str, *, stacklevel: int = 3) -> None
         Status codes (see :data:`cdpr_fast.errors.STATUS_MESSAGES`).
     what : str
         Name of the batch operation, for the message.
+    poses : array_like, shape (n, 3) or (n, 6), optional
+        The items' poses when the items are poses (``status`` of shape (n,)): the warning then
+        names the first failed one by its position ``(x, y, z) [m]`` as well as its index.
     stacklevel : int, optional
         Passed to :func:`warnings.warn`.
     """
@@ -237,10 +242,15 @@ def report_failures(status: IntArray, what: str, *, stacklevel: int = 3) -> None
         for c, n in zip(codes, counts, strict=True)
     )
     first = int(np.flatnonzero(failed.reshape(-1))[0])
+    where = f"first failed flat index: {first}"
+    if poses is not None:
+        rows = np.asarray(poses, dtype=np.float64).reshape(status.size, -1)
+        xyz = ", ".join(f"{v:.6g}" for v in rows[first, :3])
+        where = f"first failed pose at (x, y, z) = ({xyz}) m, flat index {first}"
     category = InvalidInputWarning if (status == STATUS_INVALID_INPUT).any() else ConvergenceWarning
     _warn(
         f"{what}: {int(failed.sum())} of {status.size} items failed ({summary}); "
-        f"their outputs are NaN (first failed flat index: {first})",
+        f"their outputs are NaN ({where})",
         category,
         stacklevel=stacklevel,
     )

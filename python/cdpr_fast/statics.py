@@ -16,6 +16,7 @@ from __future__ import annotations
 import csv
 import io
 import os
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,7 +28,13 @@ from scipy.spatial.transform import Rotation
 
 from . import _core
 from .catenary import as_float_array, report_failures
-from .errors import STATUS_OK, InvalidInputError, check_threads
+from .errors import (
+    STATUS_INFEASIBLE,
+    STATUS_OK,
+    InfeasiblePoseError,
+    InvalidInputError,
+    check_threads,
+)
 from .files import path_argument, write_whole
 from .pose import Pose
 from .robot import Robot
@@ -613,7 +620,17 @@ def inverse_statics(
     p = pose_array(robot, pose)
     w = _wrench_array(robot, wrench)
     am = _mass(added_mass)
-    state = _core.inverse_statics_one(core, p, w, am, model=model)
+    try:
+        state = _core.inverse_statics_one(core, p, w, am, model=model)
+    except InfeasiblePoseError as exc:
+        reasons = infeasibility_reasons(
+            robot, p, [str(exc)], wrenches=w, added_masses=am, model=model
+        )[0]
+        if not reasons:
+            raise
+        err = InfeasiblePoseError(explained(str(exc), reasons))
+        err.__dict__.update(vars(exc))
+        raise err from None
     b = _batch(state.columns(), model)
     msg = "solved"
     if b.at_min[0].any() or b.at_max[0].any():
@@ -662,8 +679,22 @@ def inverse_statics_batch(
     out = _core.inverse_statics(
         core, p, w, am, model=model, parallel=parallel, threads=check_threads(threads)
     )
+    infeasible = np.flatnonzero(out["status"] == STATUS_INFEASIBLE)
+    if infeasible.size:
+        messages = list(out["messages"])
+        reasons = infeasibility_reasons(
+            robot,
+            p[infeasible],
+            [messages[i] for i in infeasible],
+            wrenches=w[infeasible],
+            added_masses=am[infeasible],
+            model=model,
+        )
+        for i, why in zip(infeasible, reasons, strict=True):
+            messages[i] = explained(messages[i], why)
+        out = {**out, "messages": messages}
     b = _batch(out, model, robot)
-    report_failures(b.status, "inverse_statics_batch")
+    report_failures(b.status, "inverse_statics_batch", poses=p)
     return b
 
 
@@ -1306,5 +1337,220 @@ def trajectory(
         model=model,
         cable_names=robot.cable_names,
     )
-    report_failures(status, "trajectory")
+    report_failures(status, "trajectory", poses=p)
     return result
+
+
+# ---------------------------------------------------------------------------------------------
+# Why a pose is infeasible, in the user's terms (appended to the core's message).
+# ---------------------------------------------------------------------------------------------
+
+SLAB_RATIO = 0.1
+"""Exit points whose thinnest extent (smallest singular value of the centred points) is below
+this fraction of their widest are taken as a layer (a suspended robot): the position is then
+checked against their convex hull seen from above (in x, y), not the flat 3-D hull."""
+
+KNEE_MARGIN = 1.05
+"""Factor of the core on the lowest tension of a sagging cable (docs/statics.md#the-knee-margin)."""
+
+_BOUND = re.compile(r"cable '([^']*)' (reaching|at) (tension_min|tension_max)")
+
+
+def inextensible_knee(span: ArrayLike, rise: ArrayLike, weight_per_length: ArrayLike) -> FloatArray:
+    """Least tension at the lower end of an inextensible catenary through two points.
+
+    Over all cable lengths, the tension at the end ``B`` of a cable whose other end ``A`` is
+    ``rise`` above it and ``span`` away horizontally; a sagging cable's tension at ``B`` cannot
+    go below it (docs/statics.md#the-knee-margin). The catenaries through both ends are
+    ``y = a cosh(s/a)``, ``u = span / (2a)``, ``τ_B = w a cosh(μ − u)`` with
+    ``sinh μ = rise / (2a sinh u)``; minimised over a log grid of ``u`` (relative error about
+    1e-4, enough for a message).
+
+    Parameters
+    ----------
+    span : array_like
+        Horizontal distance between the ends [m], > 0.
+    rise : array_like
+        Height of ``A`` above ``B`` [m] (negative: ``A`` below ``B``).
+    weight_per_length : array_like
+        Cable weight per length ``w = ρ g`` [N/m].
+
+    Returns
+    -------
+    numpy.ndarray
+        The least tension at ``B`` [N], broadcast shape; 0 where ``w = 0``, NaN where
+        ``span <= 0`` (a vertical cable has no knee).
+    """
+    x, h, w = np.broadcast_arrays(
+        *(np.asarray(v, dtype=np.float64) for v in (span, rise, weight_per_length))
+    )
+    u = np.geomspace(1e-4, 20.0, 4000)[:, None]
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        xs, hs = x.reshape(1, -1), h.reshape(1, -1)
+        a = xs / (2.0 * u)
+        mu = np.arcsinh(hs / (2.0 * a * np.sinh(u)))
+        tension = a * np.cosh(mu - u)
+        best = np.nanmin(np.where(np.isfinite(tension), tension, np.nan), axis=0)
+    out = (best * w.reshape(-1)).reshape(x.shape)
+    return np.where(x > 0, out, np.nan)
+
+
+def _bound_cables(robot: Robot, message: str) -> dict[str, set[str]]:
+    """Cables the core's message names at each bound (``"tension_min"``, ``"tension_max"``)."""
+    found: dict[str, set[str]] = {"tension_min": set(), "tension_max": set()}
+    for name, _, bound in _BOUND.findall(message):
+        if name in robot.cable_names:
+            found[bound].add(name)
+    return found
+
+
+def _outside_hull(exit_points: FloatArray, position: FloatArray) -> str | None:
+    from scipy.spatial import Delaunay, QhullError
+
+    centred = exit_points - exit_points.mean(axis=0)
+    sv = np.linalg.svd(centred, compute_uv=False)
+    flat = sv.size < 3 or sv[-1] < SLAB_RATIO * sv[0]
+    points, where = (exit_points[:, :2], position[:2]) if flat else (exit_points, position)
+    try:
+        inside = Delaunay(points).find_simplex(where) >= 0
+    except (QhullError, ValueError):  # collinear or too few exit points: no hull to speak of
+        return None
+    if inside:
+        return None
+    xyz = ", ".join(f"{v:.6g}" for v in position)
+    if flat:
+        return (
+            f"the position ({xyz}) m is outside the exit points' footprint (their convex hull "
+            "in x, y): every cable pulls towards its exit point, so they cannot balance the "
+            "weight there"
+        )
+    return f"the position ({xyz}) m is outside the convex hull of the exit points"
+
+
+def infeasibility_reasons(
+    robot: Robot,
+    poses: ArrayLike,
+    messages: Sequence[str],
+    *,
+    wrenches: ArrayLike | None = None,
+    added_masses: ArrayLike | None = None,
+    model: StaticsModel = "catenary",
+) -> list[list[str]]:
+    """Why each pose is infeasible, in the user's terms, where it can be known.
+
+    Checked for each pose (docs/statics.md#why-a-pose-is-infeasible): the attachments of the
+    cables the core names at a bound (or of all cables) at or above their exit points; the
+    position outside the exit points' convex hull (seen from above for exit points in a layer,
+    :data:`SLAB_RATIO`); the tensions at the exit points (winch ends) that the pose needs above
+    ``tension_max``, from a second solve without upper bounds, or that it stays infeasible
+    without them; the lowest tension of a sagging cable named at ``tension_min`` above its
+    ``tension_min`` (:func:`inextensible_knee`).
+
+    Parameters
+    ----------
+    robot : Robot
+    poses : array_like, shape (n, 6)
+        Checked poses ``[x, y, z, rx, ry, rz]`` (m, rad), each infeasible.
+    messages : sequence of str, length n
+        The core's message of each pose (it names the cables at a bound).
+    wrenches : array_like, shape (n, 6), optional
+        External wrench of each pose (default zero).
+    added_masses : array_like, shape (n,), optional
+        Added mass of each pose [kg] (default zero).
+    model : {"catenary", "spring"}, optional
+        The model of the failed solve.
+
+    Returns
+    -------
+    list of list of str
+        The reasons found for each pose (possibly none).
+    """
+    p = np.asarray(poses, dtype=np.float64).reshape(-1, 6)
+    n = p.shape[0]
+    w = np.zeros((n, 6)) if wrenches is None else np.asarray(wrenches, dtype=np.float64)
+    w = np.ascontiguousarray(np.broadcast_to(w, (n, 6)))
+    am = np.zeros(n) if added_masses is None else np.asarray(added_masses, dtype=np.float64)
+    am = np.ascontiguousarray(np.broadcast_to(am, (n,)))
+    names = list(robot.cable_names)
+    a = robot.exit_points
+    relaxed = robot.with_cable_properties(tension_max=np.inf)
+    out = _core.inverse_statics(
+        core_robot(relaxed),
+        np.ascontiguousarray(p),
+        w,
+        am,
+        model=model,
+        parallel=True,
+        threads=None,
+    )
+    reasons: list[list[str]] = []
+    for k in range(n):
+        found: list[str] = []
+        bound = _bound_cables(robot, messages[k])
+        named = bound["tension_min"] | bound["tension_max"]
+        b = Rotation.from_rotvec(p[k, 3:]).apply(np.array(robot.attachments)) + p[k, :3]
+        above = b[:, 2] >= a[:, 2]
+        if above.all():
+            found.append(
+                "every attachment is at or above its exit point: no cable can pull the "
+                "platform up against its weight"
+            )
+        else:
+            for i in np.flatnonzero(above):
+                if names[i] in named:
+                    found.append(
+                        f"cable {names[i]!r} pulls down: its attachment (z = {b[i, 2]:.6g} m) "
+                        f"is at or above its exit point (z = {a[i, 2]:.6g} m)"
+                    )
+        hull = _outside_hull(a, p[k, :3])
+        if hull is not None:
+            found.append(hull)
+        if out["status"][k] == STATUS_OK:
+            tau_a = out["tensions_exit"][k]
+            over = np.flatnonzero(tau_a > robot.tension_max)
+            if over.size:
+                found.append(
+                    "without the tension_max bounds it needs, at the winch ends (exit points), "
+                    + ", ".join(
+                        f"{tau_a[i]:.6g} N in {names[i]!r} (max {robot.tension_max[i]:.6g})"
+                        for i in over
+                    )
+                )
+        elif "tension_max" in messages[k] or bound["tension_max"]:
+            found.append("it stays infeasible without the tension_max bounds")
+        if model == "catenary":
+            span = np.hypot(*(a[:, :2] - b[:, :2]).T)
+            knee = KNEE_MARGIN * inextensible_knee(span, a[:, 2] - b[:, 2], robot.weight_per_length)
+            raised = [
+                i
+                for i in range(robot.m)
+                if names[i] in bound["tension_min"] and knee[i] > robot.tension_min[i]
+            ]
+            if raised:
+                found.append(
+                    "sagging cables cannot go below "
+                    + ", ".join(
+                        f"{knee[i]:.4g} N in {names[i]!r} (min {robot.tension_min[i]:.6g})"
+                        for i in raised
+                    )
+                    + f" ({KNEE_MARGIN} × the least tension of a catenary between the cable's ends)"
+                )
+        reasons.append(found)
+    return reasons
+
+
+def explained(message: str, reasons: Sequence[str]) -> str:
+    """``message`` with ``reasons`` appended (``"<message>; why: <r1>; <r2>"``), or unchanged.
+
+    Parameters
+    ----------
+    message : str
+        The core's message.
+    reasons : sequence of str
+        From :func:`infeasibility_reasons`.
+
+    Returns
+    -------
+    str
+    """
+    return f"{message}; why: {'; '.join(reasons)}" if reasons else message

@@ -887,7 +887,7 @@ def sweep(
         data[key] = col.reshape(n, m) if key in PER_CABLE else col
     status = np.concatenate([d["status"] for d in parts]).astype(np.int32)
     messages = [msg for d in parts for msg in d["messages"]]
-    report_failures(status, "workspace.sweep")
+    report_failures(status, "workspace.sweep", poses=p)
     return SweepResult(
         poses=p,
         status=status,
