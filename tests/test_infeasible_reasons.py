@@ -26,9 +26,11 @@ def test_above_the_exit_points_says_so_and_keeps_the_core_message() -> None:
     r8 = Robot.example("r8")  # exit points at z = 3 m
     err = _error(r8, [0.0, 0.0, 3.5, 0.0, 0.0, 0.0])
     text = str(err)
-    assert text.startswith("infeasible: no tension distribution within the bounds: cable 'c4'")
+    # The sag-aware QP decides (straight cables fail first; docs/statics.md#tension-distribution)
+    # and names the binding cables; the explanation is appended, the core's fields kept.
+    assert text.startswith("infeasible: no tension distribution within the bounds: cable 'c")
     assert "every attachment is at or above its exit point" in text
-    assert err.cables == (3, 4, 2)  # the core's fields are kept
+    assert err.cables and all(f"'{r8.cable_names[i]}'" in text for i in err.cables)
 
 
 def test_outside_the_footprint_names_the_position() -> None:
@@ -59,7 +61,7 @@ def test_sagging_cable_lowest_tension() -> None:
 @pytest.mark.parametrize("name", ["r8", "camera4", "cogiro"])
 def test_knee_bounds_the_core_tensions(name: str) -> None:
     # The core keeps every catenary tension at B >= 1.05 × its own knee: the knee computed
-    # here must not exceed the solved tensions (to the grid's 1e-4 relative error).
+    # here (the core's own function) must not exceed the solved tensions.
     robot = Robot.example(name)
     assert robot.home_pose is not None
     res = inverse_statics(robot, robot.home_pose)
@@ -67,11 +69,12 @@ def test_knee_bounds_the_core_tensions(name: str) -> None:
     b = np.array([res.pose.transform(p) for p in robot.attachments]).reshape(-1, 3)
     span = np.hypot(*(a[:, :2] - b[:, :2]).T)
     knee = KNEE_MARGIN * inextensible_knee(span, a[:, 2] - b[:, 2], robot.weight_per_length)
-    assert np.all(res.tensions >= np.minimum(knee, res.tensions.max()) * (1 - 1e-3))
+    assert np.all(res.tensions >= np.minimum(knee, res.tensions.max()) * (1 - 1e-12))
     # and a cable at its lower bound sits on max(tension_min, knee) (the core's rule)
     low = res.at_min
     bound = np.maximum(robot.tension_min, knee)
-    np.testing.assert_allclose(res.tensions[low], bound[low], rtol=1e-3)
+    # Same function as the solver's, so only the solve's round-off remains (measured 0).
+    np.testing.assert_allclose(res.tensions[low], bound[low], rtol=1e-12)
 
 
 def test_knee_closed_form_limits() -> None:

@@ -143,6 +143,7 @@ def inverse_statics(
     rtol: float = 1e-12,
     warm: bool = False,
 ) -> dict[str, Any]: ...
+def inextensible_knee(x: _F, z: _F, weight: _F) -> NDArray[np.float64]: ...
 def inverse_statics_one(
     robot: RobotCore,
     pose: _F,

@@ -1357,42 +1357,48 @@ _BOUND = re.compile(r"cable '([^']*)' (reaching|at) (tension_min|tension_max)")
 
 
 def inextensible_knee(span: ArrayLike, rise: ArrayLike, weight_per_length: ArrayLike) -> FloatArray:
-    """Least tension at the lower end of an inextensible catenary through two points.
+    """Least tension at the end ``B`` of an inextensible catenary through two points.
 
     Over all cable lengths, the tension at the end ``B`` of a cable whose other end ``A`` is
-    ``rise`` above it and ``span`` away horizontally; a sagging cable's tension at ``B`` cannot
-    go below it (docs/statics.md#the-knee-margin). The catenaries through both ends are
-    ``y = a cosh(s/a)``, ``u = span / (2a)``, ``τ_B = w a cosh(μ − u)`` with
-    ``sinh μ = rise / (2a sinh u)``; minimised over a log grid of ``u`` (relative error about
-    1e-4, enough for a message).
+    ``rise`` above it and ``span`` away horizontally: the bound the sag-aware inverse statics
+    raises ``tension_min`` to, times ``KNEE_MARGIN`` (docs/statics.md#the-knee-margin). The
+    core's closed form (``τ_B = w a cosh(μ + u)`` along the catenaries ``y = a cosh((s −
+    s0)/a)`` through both ends, minimised over ``u = span/(2a)``), the same function the solver
+    uses.
 
     Parameters
     ----------
     span : array_like
-        Horizontal distance between the ends [m], > 0.
+        Horizontal distance between the ends [m], >= 0.
     rise : array_like
         Height of ``A`` above ``B`` [m] (negative: ``A`` below ``B``).
     weight_per_length : array_like
-        Cable weight per length ``w = ρ g`` [N/m].
+        Cable weight per length ``w = ρ g`` [N/m], >= 0.
 
     Returns
     -------
     numpy.ndarray
-        The least tension at ``B`` [N], broadcast shape; 0 where ``w = 0``, NaN where
-        ``span <= 0`` (a vertical cable has no knee).
+        The least tension at ``B`` [N], broadcast shape; 0 where ``w = 0`` or for a vertical
+        cable hanging from ``A`` (``span = 0``, ``rise > 0``), ``w |rise|`` for a vertical one
+        standing on ``A``.
+
+    Raises
+    ------
+    InvalidInputError
+        A negative or non-finite span or weight, or a non-finite rise.
     """
     x, h, w = np.broadcast_arrays(
-        *(np.asarray(v, dtype=np.float64) for v in (span, rise, weight_per_length))
+        *(
+            as_float_array(n, v)
+            for n, v in (("span", span), ("rise", rise), ("weight_per_length", weight_per_length))
+        )
     )
-    u = np.geomspace(1e-4, 20.0, 4000)[:, None]
-    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        xs, hs = x.reshape(1, -1), h.reshape(1, -1)
-        a = xs / (2.0 * u)
-        mu = np.arcsinh(hs / (2.0 * a * np.sinh(u)))
-        tension = a * np.cosh(mu - u)
-        best = np.nanmin(np.where(np.isfinite(tension), tension, np.nan), axis=0)
-    out = (best * w.reshape(-1)).reshape(x.shape)
-    return np.where(x > 0, out, np.nan)
+    out = _core.inextensible_knee(
+        np.ascontiguousarray(x.reshape(-1)),
+        np.ascontiguousarray(-h.reshape(-1)),
+        np.ascontiguousarray(w.reshape(-1)),
+    )
+    return np.asarray(out).reshape(x.shape)
 
 
 def _bound_cables(robot: Robot, message: str) -> dict[str, set[str]]:

@@ -5,11 +5,15 @@
 //! Items are independent and evaluated by [`map_indexed`]: results are bit-for-bit identical
 //! whatever the number of threads.
 
+use crate::catenary::CablePlane;
 use crate::error::{CdprError, Status};
 use crate::parallel::map_indexed;
 use crate::robot::{Pose, Robot};
 use crate::state::{Load, Model, Statics};
-use crate::statics::{forward, inverse, inverse_from, is_stable, StaticsOptions};
+use crate::statics::{
+    forward, inextensible_knee, inverse, inverse_from, is_stable, StaticsOptions,
+};
+use nalgebra::Vector3;
 
 /// One solved item: the statics and whether its equilibrium is stable.
 pub type StaticsItem = Result<(Statics, bool), CdprError>;
@@ -181,6 +185,43 @@ pub fn inverse_batch(
         let stable = is_stable(robot, &st).unwrap_or(false);
         Ok((st, stable))
     })
+}
+
+/// [`inextensible_knee`] of `n` spans: horizontal `x` ≥ 0 [m], vertical `z` of B above A [m],
+/// cable weights `weight` ≥ 0 [N/m], all `(n,)`.
+///
+/// # Errors
+/// [`CdprError::InvalidInput`] naming the array for a length mismatch or a value out of range.
+pub fn inextensible_knees(x: &[f64], z: &[f64], weight: &[f64]) -> Result<Vec<f64>, CdprError> {
+    check_len("z", z.len(), x.len())?;
+    check_len("weight", weight.len(), x.len())?;
+    let bad = |field: &str, v: f64, what: &str| Err(CdprError::invalid(field, v, what));
+    for k in 0..x.len() {
+        if !(x[k].is_finite() && x[k] >= 0.0) {
+            return bad("x", x[k], "a horizontal span must be finite and >= 0");
+        }
+        if !z[k].is_finite() {
+            return bad("z", z[k], "a vertical span must be finite");
+        }
+        if !(weight[k].is_finite() && weight[k] >= 0.0) {
+            return bad(
+                "weight",
+                weight[k],
+                "a cable weight must be finite and >= 0",
+            );
+        }
+    }
+    Ok((0..x.len())
+        .map(|k| {
+            let plane = CablePlane {
+                u: Vector3::x(),
+                v: Vector3::y(),
+                x: x[k],
+                z: z[k],
+            };
+            inextensible_knee(&plane, weight[k])
+        })
+        .collect())
 }
 
 /// Poses of a path solved one after the other, each from the previous solution (a fixed

@@ -81,6 +81,7 @@ pub(crate) fn run<T: Send>(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(catenary::catenary_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(statics::inextensible_knee, m)?)?;
     m.add_function(wrap_pyfunction!(catenary::catenary_solve_batch, m)?)?;
     m.add_function(wrap_pyfunction!(catenary::catenary_check_state, m)?)?;
     m.add_function(wrap_pyfunction!(catenary::catenary_check_spatial, m)?)?;

@@ -3,7 +3,9 @@
 use crate::arrays::{output, Input};
 use crate::error::CoreError;
 use crate::{run, LONG_STATICS};
-use cdpr_core::batch::{forward_batch, forward_each, inverse_batch, inverse_path, StaticsColumns};
+use cdpr_core::batch::{
+    forward_batch, forward_each, inextensible_knees, inverse_batch, inverse_path, StaticsColumns,
+};
 use cdpr_core::robot::{Platform, Pose, Robot};
 use cdpr_core::state::{Load, Model, Statics};
 use cdpr_core::statics::{forward, inverse, is_stable, StaticsOptions};
@@ -363,4 +365,20 @@ pub fn forward_statics_each<'py>(
     })?
     .map_err(CoreError)?;
     columns_dict(py, StaticsColumns::pack(r.m(), &items))
+}
+
+/// Lowest tension at B of inextensible catenaries through spans `x` (horizontal, m), `z` (B above
+/// A, m) of weights `weight` (N/m), all `(n,)`: `(n,)` [N].
+#[pyfunction]
+pub fn inextensible_knee<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    z: PyReadonlyArray1<'py, f64>,
+    weight: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = Input::new("x", &x, &[None])?;
+    let z = Input::new("z", &z, &[Some(x.len())])?;
+    let w = Input::new("weight", &weight, &[Some(x.len())])?;
+    let out = inextensible_knees(x.slice()?, z.slice()?, w.slice()?).map_err(CoreError)?;
+    output(py, out, &[x.len()])
 }
