@@ -23,6 +23,7 @@ __all__ = [
     "forward_statics",
     "forward_statics_each",
     "forward_statics_one",
+    "inextensible_knee",
     "inverse_statics",
     "inverse_statics_one",
     "workspace_sweep",
