@@ -16,6 +16,7 @@ Units: SI (m, N, kg, rad); frequencies in Hz.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -64,6 +65,7 @@ from .workspace import QUANTITIES as SWEEP_QUANTITIES
 from .workspace import SweepResult
 
 __all__ = [
+    "MAX_FEASIBLE_RAYS",
     "MAX_FREQUENCIES",
     "MAX_FREQUENCY_HZ",
     "MAX_MODES",
@@ -80,6 +82,7 @@ __all__ = [
     "check_limit",
     "default_frf_band",
     "default_workspace_box",
+    "feasible_data",
     "frf_data",
     "jsonable",
     "modes_data",
@@ -894,6 +897,83 @@ def statics_data(robot: Robot, pose: Pose) -> dict[str, Any]:
 def stiffness_data(robot: Robot, pose: Pose) -> dict[str, Any]:
     """Cartesian stiffness of the three models (see :meth:`PoseAnalysis.stiffness_table`)."""
     return PoseAnalysis.solve(robot, pose).stiffness_table()
+
+
+MAX_FEASIBLE_RAYS = 10_000
+"""Most rays of the feasible-workspace boundary one call draws (``cdpr-fast feasible --rays``)."""
+
+
+def feasible_data(
+    robot: Robot,
+    pose: Pose,
+    *,
+    box: tuple[float, float] | None = None,
+    rays: int = 0,
+) -> dict[str, Any]:
+    """Where the robot can go, at ``pose`` and around it (the data behind ``cdpr-fast feasible``).
+
+    Both models side by side: whether ``pose`` holds the platform weight (and, with ``box``,
+    every vertex of a box of extra wrenches), its capacity margin along each axis, and with
+    ``rays`` the feasible-workspace boundary along that many rays from ``pose`` with its
+    volume estimate (docs/feasible-workspace.md).
+
+    Parameters
+    ----------
+    robot : Robot
+    pose : Pose
+    box : (force, moment), optional
+        Half-widths of a box of extra wrenches: forces within ``±force`` [N] and moments within
+        ``±moment`` [N m] along every axis (its ``2^6`` vertices; ``2^3`` for a point platform).
+    rays : int, optional
+        Rays of the boundary (0: none), at most :data:`MAX_FEASIBLE_RAYS`.
+
+    Returns
+    -------
+    dict
+        ``{"pose", "wrenches", "models": {model: {"feasible", "message", "margin",
+        "margin_axes", ["boundary": {"radius", "open", "volume", "tolerance",
+        "max_distance"}]}}}``; forces [N], moments [N m], distances [m], volume [m³].
+
+    Raises
+    ------
+    InvalidInputError
+        A negative or non-finite box half-width, or a bad number of rays.
+    """
+    from . import feasible
+
+    if rays != 0:
+        rays = check_limit("rays", rays, "the source (MAX_FEASIBLE_RAYS)", MAX_FEASIBLE_RAYS)
+    dof = robot.dof
+    if box is None:
+        wrenches = feasible.wrench_set(robot)
+    else:
+        f, mo = (float(v) for v in box)
+        if not (math.isfinite(f) and math.isfinite(mo) and f >= 0 and mo >= 0):
+            raise _invalid("box", f"expected finite half-widths >= 0, got {box!r}")
+        half = np.array([f, f, f, mo, mo, mo][:dof])
+        wrenches = feasible.wrench_set(robot, box=(-half, half))
+    axes = ["fx", "fy", "fz", "mx", "my", "mz"][:dof]
+    models: dict[str, Any] = {}
+    p = pose.as_array()[None, :]
+    for model in ("catenary", "spring"):
+        res = feasible.feasibility(robot, p, wrenches, model=model)
+        entry: dict[str, Any] = {
+            "feasible": bool(res.feasible[0]),
+            "message": res.messages[0],
+            "margin": np.asarray(feasible.capacity_margin(robot, p, model=model))[0],
+            "margin_axes": [f"{s}{a}" for a in axes for s in "+-"],
+        }
+        if rays and entry["feasible"]:
+            b = feasible.boundary(robot, pose, n_rays=rays, model=model)
+            entry["boundary"] = {
+                "radius": b.radius,
+                "open": int(np.count_nonzero(b.open)),
+                "volume": b.volume,
+                "tolerance": b.tolerance,
+                "max_distance": b.max_distance,
+            }
+        models[model] = entry
+    return {"pose": pose.as_array(), "wrenches": wrenches, "models": models}
 
 
 def modes_data(

@@ -16,9 +16,9 @@ Sizes from the command line are limited, checked before anything is computed: at
 grid coordinates within ±:data:`~cdpr_fast.workspace.MAX_COORDINATE` (10⁶ m).
 
 Subcommands: ``statics``, ``stiffness``, ``modes``, ``frf``, ``workspace``, ``report``,
-``trajectory``; where they take a robot file, the name of a bundled robot (``cogiro``, ``r8``,
-...) works too. ``examples`` lists the bundled robots; ``caspr`` imports a CASPR model into a
-robot file (docs/caspr.md).
+``trajectory``, ``feasible`` (docs/feasible-workspace.md#command-line); where they take a
+robot file, the name of a bundled robot (``cogiro``, ``r8``, ...) works too. ``examples``
+lists the bundled robots; ``caspr`` imports a CASPR model into a robot file (docs/caspr.md).
 
 This module only parses arguments and prints: the numbers come from :mod:`cdpr_fast.analysis`
 (re-exported here: :func:`statics_data`, :func:`modes_data`, ...), the report from
@@ -56,6 +56,7 @@ from .analysis import (
     check_limit,
     default_frf_band,
     default_workspace_box,
+    feasible_data,
     frf_data,
     jsonable,
     modes_data,
@@ -850,6 +851,61 @@ def _opts_trajectory(p: argparse.ArgumentParser) -> None:
     )
 
 
+# -- feasible -----------------------------------------------------------------------------------
+
+
+def _cmd_feasible(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    box = None if args.box is None else (args.box[0], args.box[1])
+    d = feasible_data(robot, pose, box=box, rays=args.rays)
+    what = (
+        "the platform weight"
+        if box is None
+        else f"the weight and a box of ±{box[0]:g} N, ±{box[1]:g} N m "
+        f"({len(d['wrenches'])} vertices)"
+    )
+    cat, spr = d["models"]["catenary"], d["models"]["spring"]
+    rows = [
+        [axis, float(cat["margin"][k]), float(spr["margin"][k])]
+        for k, axis in enumerate(cat["margin_axes"])
+    ]
+    lines = [
+        f"{robot.name}: wrench feasibility at pose {np.round(pose.as_array(), 6).tolist()} "
+        f"against {what}",
+        *(
+            f"  {m}: " + ("feasible" if e["feasible"] else "infeasible: " + e["message"])
+            for m, e in d["models"].items()
+        ),
+        "capacity margin: the largest extra force [N] or moment [N m] along each axis",
+        _table(["axis", "catenary", "spring"], rows, ".4g"),
+    ]
+    for m, e in d["models"].items():
+        b = e.get("boundary")
+        if b is not None:
+            lines.append(
+                f"{m} boundary, {len(b['radius'])} rays: radius {np.min(b['radius']):.4g}–"
+                f"{np.max(b['radius']):.4g} m (±{b['tolerance']:g} m), {b['open']} open, "
+                f"volume ≈ {b['volume']:.4g} m³"
+            )
+    return d, "\n".join(lines)
+
+
+def _opts_feasible(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--box",
+        type=float,
+        nargs=2,
+        metavar=("FORCE", "MOMENT"),
+        help="also every vertex of a box of extra wrenches: ±FORCE [N], ±MOMENT [N m] per axis",
+    )
+    p.add_argument(
+        "--rays",
+        type=int,
+        default=0,
+        help="draw the feasible-workspace boundary along this many rays from the pose "
+        "(default 0: none)",
+    )
+
+
 # -- the parser -------------------------------------------------------------------------------
 
 Command = Callable[[Robot, Pose, argparse.Namespace], tuple[dict[str, Any], str]]
@@ -862,6 +918,7 @@ COMMANDS: dict[str, tuple[str, Command]] = {
     "workspace": ("sweep a grid of poses and summarise the maps", _cmd_workspace),
     "report": ("write a self-contained HTML report with figures", _cmd_report),
     "trajectory": ("sag-compensated cable lengths along a path of poses (CSV)", _cmd_trajectory),
+    "feasible": ("wrench feasibility, capacity margin and workspace boundary", _cmd_feasible),
 }
 
 OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
@@ -872,6 +929,7 @@ OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
     "workspace": _opts_workspace,
     "report": _opts_report,
     "trajectory": _opts_trajectory,
+    "feasible": _opts_feasible,
 }
 """Extra options of each subcommand (on top of ``robot``, ``--pose`` and ``--json``)."""
 
