@@ -410,6 +410,7 @@ def test_report_writes_one_page_and_its_numbers(name, tmp_path, robots, home_sta
         "frf",
         "workspace_frequency",
         "workspace_pose_error",
+        "workspace_feasible",
     } <= set(figures)
     data = json.loads((page.parent / "report.json").read_text())
     st = home_statics[name]
@@ -518,6 +519,7 @@ def test_report_figures_units_and_sag_scale(tmp_path, robots):
         "workspace_frequency": "[Hz]",
         "workspace_pose_error": "[mm]",
         "workspace_cable_modes": "[-]",
+        "workspace_feasible": "[m]",
     }
     for fig_id, caption in captions.items():
         assert units[fig_id] in caption, fig_id
@@ -593,3 +595,24 @@ def test_report_bad_input(tmp_path, robots):
     with pytest.raises(InvalidInputError, match="pose"):
         write_report(robot, tmp_path, pose=[0, 0, np.nan])
     assert not (tmp_path / PAGE).exists()
+
+
+def test_feasibility_slice_classes_and_errors(r8):
+    from cdpr_fast.errors import InvalidInputError
+    from cdpr_fast.plotting import FEASIBILITY_CLASSES, plot_feasibility_slice
+    from cdpr_fast.workspace import grid
+
+    g = np.asarray(grid(r8, x=(-1.0, 1.0, 3), y=(-1.0, 1.0, 2), z=1.0))
+    cat = np.array([True, True, False, True, True, False])
+    spr = np.array([True, False, False, True, False, True])
+    ax = plot_feasibility_slice(g, cat, spr)
+    mesh = ax.collections[0]
+    # Codes 2·catenary + spring, cell (ix, iy) drawn at row iy, column ix.
+    codes = np.asarray(mesh.get_array()).reshape(2, 3)
+    np.testing.assert_array_equal(codes.T.reshape(-1), 2 * cat + spr)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == [FEASIBILITY_CLASSES[k] for k in sorted(set(2 * cat + spr))]
+    with pytest.raises(InvalidInputError):
+        plot_feasibility_slice(g, cat[:3], spr)
+    with pytest.raises(InvalidInputError):
+        plot_feasibility_slice(np.vstack([g, g[:1]]), np.r_[cat, True], np.r_[spr, True])

@@ -1239,6 +1239,9 @@ class WorkspaceMaps:
         Statics, stiffness and first natural frequencies at each pose.
     pose_error : SweepResult
         Statics and pose error under ``load`` at each pose.
+    feasible : dict of str to numpy.ndarray of bool, shape (N,)
+        Whether each pose of the slice holds the platform weight, per model (``"catenary"``,
+        ``"spring"``; docs/feasible-workspace.md); empty when not computed.
     """
 
     z: float
@@ -1246,6 +1249,7 @@ class WorkspaceMaps:
     load: float
     frequency: SweepResult
     pose_error: SweepResult
+    feasible: dict[str, NDArray[np.bool_]] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
         """The maps' numbers, as the report's JSON holds them.
@@ -1264,6 +1268,7 @@ class WorkspaceMaps:
             "load_added_mass": self.load,
             "status_frequency": np.asarray(res_f.status),
             "status_pose_error": np.asarray(res_e.status),
+            **{f"feasible_{m}": np.asarray(v) for m, v in self.feasible.items()},
             "data": {
                 **{k: np.asarray(v) for k, v in res_f.data.items()},
                 **{k: np.asarray(v) for k, v in res_e.data.items() if k.startswith("pose_error")},
@@ -1331,10 +1336,18 @@ def workspace_maps(
     res_e = workspace.sweep(
         robot, poses, quantities=("statics", "pose_error"), load=load, progress=stage(1)
     )
+    from . import feasible as feasible_workspace
+
+    with collect_warnings():  # the maps show the infeasible poses; no warning for them
+        ok = {
+            m: feasible_workspace.feasibility(robot, np.asarray(poses), model=m).feasible
+            for m in ("catenary", "spring")
+        }
     return WorkspaceMaps(
         z=z,
         shape=(int(shape[0]), int(shape[1])),
         load=load,
         frequency=res_f,
         pose_error=res_e,
+        feasible=ok,
     )

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import InvalidInputError
+from .pose import real_array
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -28,10 +29,12 @@ if TYPE_CHECKING:
     from .statics import PoseErrorResult, StaticsResult
 
 __all__ = [
+    "FEASIBILITY_CLASSES",
     "MODE_SCALE_FRACTION",
     "QUANTITY_UNITS",
     "SAG_SCALE_FRACTION",
     "TENSION_LOG_RATIO",
+    "plot_feasibility_slice",
     "plot_frequencies",
     "plot_frf",
     "plot_mode",
@@ -879,6 +882,92 @@ def _edges(v: FloatArray) -> FloatArray:
         return np.array([v[0] - 0.5, v[0] + 0.5])
     mid = 0.5 * (v[1:] + v[:-1])
     return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+
+
+FEASIBILITY_CLASSES = ("neither", "spring only", "catenary only", "both")
+"""Categories of :func:`plot_feasibility_slice`, in the order of their codes 0..3."""
+
+
+def plot_feasibility_slice(
+    poses: ArrayLike,
+    catenary: ArrayLike,
+    spring: ArrayLike,
+    ax: Axes | None = None,
+    *,
+    index: int = 0,
+) -> Axes:
+    """Map of where each model holds the platform, on the z-slice ``index`` of a pose grid.
+
+    Each cell is one of :data:`FEASIBILITY_CLASSES`: feasible for both models, for the
+    catenary model only (sag makes the pose reachable), for the spring model only (sag costs
+    the pose), or for neither (docs/feasible-workspace.md).
+
+    Parameters
+    ----------
+    poses : array_like, shape (N, 6)
+        Lattice poses (e.g. of :func:`cdpr_fast.workspace.grid`).
+    catenary, spring : array_like of bool, shape (N,)
+        Feasibility of each pose with each model.
+    ax : matplotlib.axes.Axes, optional
+    index : int, optional
+        Which z value of the grid.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Axes in m, equal aspect, with a legend of the classes present.
+
+    Raises
+    ------
+    InvalidInputError
+        Arrays of other shapes, poses that are not a lattice, or a bad ``index``.
+    """
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    p = real_array("poses", poses, None)
+    if p.ndim != 2 or p.shape[1] != 6:
+        raise _invalid("poses", f"expected shape (N, 6), got {p.shape}")
+    cat = np.asarray(catenary, dtype=bool).reshape(-1)
+    spr = np.asarray(spring, dtype=bool).reshape(-1)
+    if cat.shape != (p.shape[0],) or spr.shape != (p.shape[0],):
+        raise _invalid("catenary", f"expected {p.shape[0]} values per model")
+    coords, idx = _lattice(p)
+    shape = tuple(c.size for c in coords)
+    if np.unique(np.ravel_multi_index(idx.T, shape)).size != p.shape[0]:
+        raise _invalid("poses", "the poses are not a grid (repeated positions)")
+    nz = shape[2]
+    if not isinstance(index, (int, np.integer)) or not -nz <= index < nz:
+        raise _invalid("index", f"expected an integer in [{-nz}, {nz - 1}] along z")
+    cube = np.full(shape, np.nan)
+    cube[idx[:, 0], idx[:, 1], idx[:, 2]] = 2 * cat.astype(int) + spr.astype(int)
+    sl = cube[:, :, int(index)]
+    colors = ["#d9d9d9", "#e6550d", "#3182bd", "#31a354"]
+    if ax is None:
+        ax = _new_axes()
+    ax.pcolormesh(
+        _edges(coords[0]),
+        _edges(coords[1]),
+        np.ma.masked_invalid(sl.T),
+        cmap=ListedColormap(colors),
+        vmin=-0.5,
+        vmax=3.5,
+        shading="flat",
+    )
+    present = sorted({int(v) for v in sl[np.isfinite(sl)]})
+    ax.legend(
+        handles=[Patch(color=colors[k], label=FEASIBILITY_CLASSES[k]) for k in present],
+        loc="upper left",
+        bbox_to_anchor=(1.02, 1.0),
+        fontsize=8,
+        title="holds the weight",
+        title_fontsize=8,
+    )
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    ax.set_title(f"z = {coords[2][int(index)]:.4g} m", fontsize=9)
+    return ax
 
 
 def plot_workspace_slice(

@@ -59,6 +59,7 @@ from .analysis import (
 from .dynamics import FrfPeak, Modes
 from .errors import CdprError, InvalidInputError, collect_warnings
 from .plotting import (
+    plot_feasibility_slice,
     plot_frequencies,
     plot_frf,
     plot_pose_error,
@@ -1398,6 +1399,20 @@ def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
             axes.append(ax)
         fig.colorbar(axes[0].collections[0], ax=axes, label=label)
         figs.append(page.figure(fig, name, caption, wide=len(have) > 1))
+    if maps.feasible:
+        cat, spr = maps.feasible["catenary"], maps.feasible["spring"]
+        fig = _new_figure(6.4, _map_height(res_f))
+        ax = fig.add_subplot(1, 1, 1)
+        plot_feasibility_slice(res_f.poses, cat, spr, ax)
+        ax.set_title(f"wrench feasibility under the weight, z = {z:.3g} m", fontsize=9)
+        gained, lost = int(np.sum(cat & ~spr)), int(np.sum(spr & ~cat))
+        caption = (
+            "Where each model holds the platform weight within the tension bounds "
+            f"(feasible workspace): {int(np.sum(cat))} poses with sagging cables, "
+            f"{int(np.sum(spr))} with straight ones; sag makes {gained} reachable and costs "
+            f"{lost}. Axes: x, y [m]."
+        )
+        figs.append(page.figure(fig, "workspace_feasible", caption, wide=False))
     nx, ny = maps.shape
     return (
         f"<p>{nx} × {ny} poses at z = {z:.4g} m with the pose's "
