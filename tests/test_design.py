@@ -89,7 +89,8 @@ def test_pareto_set_is_non_dominated_and_holds_the_extremes(local):
 
 
 def test_nsga2_search_returns_a_non_dominated_set(cogiro, poses):
-    pytest.importorskip("pymoo")
+    import pymoo  # noqa: F401  (a test dependency: its absence fails, never skips)
+
     designs, mask = De.optimize(
         cogiro, {"diameter": (0.003, 0.01)}, poses[:4], population=6, generations=2, seed=1
     )
@@ -102,7 +103,8 @@ def test_nsga2_search_returns_a_non_dominated_set(cogiro, poses):
 
 
 def test_dask_equals_local(cogiro, poses, local):
-    distributed = pytest.importorskip("distributed")
+    import distributed
+
     designs, ds = local
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
