@@ -563,28 +563,40 @@ pub fn inverse_from(
         curve_point(&geo[i].plane, c.weight, c.ea, tau, start, &opts.cable)
             .map_err(|e| e.in_cable(i, &robot.cable_label(i)))
     };
-    // Lowest admissible tension of each cable: tension_min, raised to KNEE_MARGIN × the lowest
-    // tension an inextensible catenary can have at this span when tension_min lies below it;
-    // `raise` lifts it further to KNEE_MARGIN × the elastic knee should a force curve still
-    // fail above it (a cable stretched by more than about 5 % at its knee).
-    let mut lower: Vec<f64> = (0..m)
-        .map(|i| {
-            let c = &robot.cables()[i];
-            lowest_tension(&geo[i].plane, c.weight, c.tension_min)
-        })
+    // Lowest admissible tension of each cable: max(tension_min, KNEE_MARGIN × the lowest
+    // tension an inextensible catenary can have at this span), a function of the pose
+    // (docs/statics.md#the-knee-margin). The knee costs a minimisation, so it is computed only
+    // where it may matter: at once where it certainly does not (`tension_min` above
+    // KNEE_MARGIN × one catenary's tension, `knee_above`), else when a force curve fails below
+    // it or when the solution ends below KNEE_MARGIN × `knee_above` (checked after the solve).
+    // `raise` lifts a bound to that value, and beyond it to KNEE_MARGIN × the elastic knee
+    // should a force curve still fail (a cable stretched by more than about 5 % at its knee).
+    let mut lower = tmin.clone();
+    let knee_above: Vec<f64> = (0..m)
+        .map(|i| knee_upper_bound(&geo[i].plane, robot.cables()[i].weight))
         .collect();
-    let raise = |i: usize, lower: &mut Vec<f64>| -> Result<bool, CdprError> {
-        let c = &robot.cables()[i];
-        let knee = min_tension(&geo[i].plane, c.weight, c.ea, &opts.cable)
-            .map_err(|e| e.in_cable(i, &robot.cable_label(i)))?;
-        let new = (KNEE_MARGIN * knee).max(c.tension_min);
-        if new > lower[i] * (1.0 + 1e-12) {
-            lower[i] = new;
-            Ok(true)
-        } else {
-            Ok(false)
-        }
-    };
+    let mut settled: Vec<bool> = (0..m)
+        .map(|i| robot.cables()[i].tension_min >= KNEE_MARGIN * knee_above[i])
+        .collect();
+    let raise =
+        |i: usize, lower: &mut Vec<f64>, settled: &mut Vec<bool>| -> Result<bool, CdprError> {
+            let c = &robot.cables()[i];
+            let new = if settled[i] {
+                let knee = min_tension(&geo[i].plane, c.weight, c.ea, &opts.cable)
+                    .map_err(|e| e.in_cable(i, &robot.cable_label(i)))?;
+                KNEE_MARGIN * knee
+            } else {
+                settled[i] = true;
+                KNEE_MARGIN * inextensible_knee(&geo[i].plane, c.weight)
+            }
+            .max(c.tension_min);
+            if new > lower[i] * (1.0 + 1e-12) {
+                lower[i] = new;
+                Ok(true)
+            } else {
+                Ok(false)
+            }
+        };
     let mut tau = tau0.clone();
     let mut pts: Vec<CurvePoint> = Vec::with_capacity(m);
     for i in 0..m {
@@ -599,7 +611,7 @@ pub fn inverse_from(
         };
         let p = match first {
             Ok(p) => p,
-            Err(CdprError::Slack { .. }) if raise(i, &mut lower)? => {
+            Err(CdprError::Slack { .. }) if raise(i, &mut lower, &mut settled)? => {
                 tau[i] = tau[i].max(lower[i]);
                 curve(i, tau[i], None)?
             }
@@ -697,7 +709,7 @@ pub fn inverse_from(
                 let mut changed = false;
                 for i in 0..m {
                     if y[i] < tau[i] && curve(i, y[i], None).is_err() {
-                        changed |= raise(i, &mut lower)?;
+                        changed |= raise(i, &mut lower, &mut settled)?;
                     }
                 }
                 if changed {
@@ -720,8 +732,26 @@ pub fn inverse_from(
         let res = residual_norm(robot, &wrench_residual(&cables, &ext));
         let step = alpha * dir.amax();
         if res <= opts.rtol * scale && step <= 1e-10 * tau.amax().max(scale) {
-            converged = true;
-            break;
+            // A cable whose knee was not needed so far but that ends within KNEE_MARGIN of an
+            // upper bound of it: its exact bound, and more steps if that moves it.
+            let mut moved = false;
+            for i in 0..m {
+                if !settled[i]
+                    && pts[i].state.tau_b < KNEE_MARGIN * knee_above[i]
+                    && raise(i, &mut lower, &mut settled)?
+                    && tau[i] < lower[i]
+                {
+                    moved = true;
+                    tau[i] = lower[i];
+                    let s = &pts[i].state;
+                    pts[i] = curve(i, tau[i], Some((s.fx, s.fz, s.cable.l0)))
+                        .or_else(|_| curve(i, tau[i], None))?;
+                }
+            }
+            if !moved {
+                converged = true;
+                break;
+            }
         }
     }
     let cables: Vec<CableStatics> = (0..m)
@@ -756,17 +786,15 @@ pub const KNEE_MARGIN: f64 = 1.05;
 
 /// Half-span parameters `u = x/(2a)` of the grid [`inextensible_knee`] starts from (`u ≈ 1.2`
 /// is a level span's optimum; steep spans with B far below A have theirs at large `u`).
-const KNEE_U: [f64; 14] = [
-    0.1, 0.16, 0.25, 0.4, 0.63, 1.0, 1.2, 1.6, 2.5, 4.0, 6.3, 10.0, 16.0, 40.0,
-];
+const KNEE_U: [f64; 7] = [0.1, 0.3, 0.8, 1.6, 4.0, 12.0, 40.0];
 
 /// The lowest tension at B [N] of an inextensible catenary of weight `weight` [N/m] through the
 /// two ends of `plane`, over all lengths: the knee of the force curve without elasticity.
 ///
 /// Closed form along the family: with `y = a cosh((s − s0)/a)` and `u = x/(2a)`, the tension at
 /// B is `τ_B(u) = w a cosh(μ + u)`, `sinh μ = z/(2a sinh u)` (Irvine 1981, §1.3), minimised over
-/// `u` on a grid then by golden sections in `ln u` (relative width 1e-9; `τ_B` is stationary
-/// there). Vertical spans: 0 hanging, `w |z|` standing. The elastic cable's knee
+/// `u` on a grid then by parabolic interpolation in `ln u` (to a step of 1e-6: `τ_B` is
+/// stationary there, so to about 1e-12). Vertical spans: 0 hanging, `w |z|` standing. The elastic cable's knee
 /// ([`min_tension`]) lies below it by about `τ/EA` (a test measures 1e-6 on the example cables).
 #[must_use]
 pub fn inextensible_knee(plane: &CablePlane, weight: f64) -> f64 {
@@ -786,31 +814,59 @@ pub fn inextensible_knee(plane: &CablePlane, weight: f64) -> f64 {
             (0, f64::INFINITY),
             |best, (k, v)| if v < best.1 { (k, v) } else { best },
         );
-    let mut lo = KNEE_U[k.saturating_sub(1)].ln();
-    let mut hi = KNEE_U[(k + 1).min(KNEE_U.len() - 1)].ln();
-    if k == 0 {
-        lo -= 3.0;
-    }
-    if k == KNEE_U.len() - 1 {
-        hi += 3.0;
-    }
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
-    let (mut fc, mut fd) = (f(c), f(d));
-    while hi - lo > 1e-9 {
-        if fc < fd {
-            hi = d;
-            (d, fd) = (c, fc);
-            c = hi - g * (hi - lo);
-            fc = f(c);
+    // A bracket a < b < c around the grid's least value, then successive parabolic
+    // interpolation with golden-section steps where a parabola's vertex is unusable (Brent's
+    // minimiser, 1973, ch. 5): a few evaluations to 1e-7 in ln u, τ_B to ~1e-14 (stationary).
+    let mut a = if k == 0 {
+        KNEE_U[0].ln() - 3.0
+    } else {
+        KNEE_U[k - 1].ln()
+    };
+    let mut c = if k == KNEE_U.len() - 1 {
+        KNEE_U[k].ln() + 3.0
+    } else {
+        KNEE_U[k + 1].ln()
+    };
+    let mut b = KNEE_U[k].ln();
+    let (mut fa, mut fb, mut fc) = (f(a), f(b), f(c));
+    let golden = 0.381_966_011_250_105_1;
+    for _ in 0..100 {
+        if c - a <= 1e-7 {
+            break;
+        }
+        let p = (b - a) * (b - a) * (fb - fc) - (b - c) * (b - c) * (fb - fa);
+        let q = (b - a) * (fb - fc) - (b - c) * (fb - fa);
+        let mut x = if q != 0.0 { b - 0.5 * p / q } else { f64::NAN };
+        let tiny = 1e-9 * (1.0 + b.abs());
+        if !(x > a + tiny && x < c - tiny) || (x - b).abs() < tiny {
+            // Golden step into the larger side.
+            x = if c - b > b - a {
+                b + golden * (c - b)
+            } else {
+                b - golden * (b - a)
+            };
+        }
+        let fx = f(x);
+        // A parabolic step this small: b is within it of the minimum, where τ_B is flat.
+        let converged = (x - b).abs() <= 1e-6 && fx >= fb * (1.0 - 1e-13);
+        if fx < fb {
+            if x > b {
+                (a, fa) = (b, fb);
+            } else {
+                (c, fc) = (b, fb);
+            }
+            (b, fb) = (x, fx);
+        } else if x > b {
+            (c, fc) = (x, fx);
         } else {
-            lo = c;
-            (c, fc) = (d, fd);
-            d = lo + g * (hi - lo);
-            fd = f(d);
+            (a, fa) = (x, fx);
+        }
+        if converged {
+            break;
         }
     }
-    fc.min(fd)
+    let _ = (fa, fc);
+    fb
 }
 
 /// Tension at B [N] of the inextensible catenary with `u = x/(2a)` through spans `(x, z)`.
@@ -820,17 +876,14 @@ fn catenary_end_tension(x: f64, z: f64, weight: f64, u: f64) -> f64 {
     weight * a * (mu + u).cosh()
 }
 
-/// Lowest admissible tension at B of a cable [N]: `tension_min`, raised to `KNEE_MARGIN ×` the
-/// [`inextensible_knee`] when it lies below it; a function of the pose alone
-/// (docs/statics.md#the-knee-margin). One catenary first (`u = 1.2`, above the knee) settles
-/// most cables without the minimisation.
-fn lowest_tension(plane: &CablePlane, weight: f64, tension_min: f64) -> f64 {
-    if plane.x > 0.0
-        && tension_min >= KNEE_MARGIN * catenary_end_tension(plane.x, plane.z, weight, 1.2)
-    {
-        return tension_min;
+/// An upper bound of [`inextensible_knee`] from one catenary of its family (`u = 1.2`, near a
+/// level span's optimum) [N]; the vertical spans' exact values.
+fn knee_upper_bound(plane: &CablePlane, weight: f64) -> f64 {
+    if plane.x > 0.0 && weight > 0.0 {
+        catenary_end_tension(plane.x, plane.z, weight, 1.2)
+    } else {
+        inextensible_knee(plane, weight)
     }
-    tension_min.max(KNEE_MARGIN * inextensible_knee(plane, weight))
 }
 
 /// The lowest tension at B that a cable spanning `plane` can have, over all unstrained lengths
