@@ -95,8 +95,9 @@ fn taut_string_frequencies_are_the_lumped_string_closed_form() {
     for n in 1..=6 {
         let w = kth_frequency(&chain, 2 * n as u64 - 1, 10.0 * truth[0] * n as f64);
         let t = lumped(T / le, n);
-        // Bisection to 1e-14 and a Sylvester count of a well-conditioned chain: measured < 1e-13.
-        assert!((w / t - 1.0).abs() < 1e-12, "mode {n}: {w} vs {t}");
+        // Bisection to 1e-14 and a Sylvester count of a well-conditioned chain: measured
+        // 5.6e-16 to 1.2e-14 over the six pairs.
+        assert!((w / t - 1.0).abs() < 1e-13, "mode {n}: {w} vs {t}");
     }
     let ax = lumped(EA / de, 1);
     let below = truth.iter().filter(|&&t| t < ax).count() as u64;
@@ -128,7 +129,7 @@ fn taut_string_frequencies_converge_to_the_continuous_string_at_second_order() {
     }
     for pair in errors.windows(2) {
         let rate = (pair[0] / pair[1]).log2();
-        // Second order: measured rates 2.00.
+        // Second order: measured rates 1.9987, 1.9997, 1.9999.
         assert!((rate - 2.0).abs() < 0.02, "convergence rate {rate}");
     }
 }
@@ -142,7 +143,7 @@ fn condensed_end_stiffness_at_rest_is_the_springs_in_series() {
     assert_eq!(count, 0);
     let eet = e * e.transpose();
     let truth = eet * (EA / L0) + (Matrix3::identity() - eet) * (T / cs.chord);
-    // 24 Schur steps of a matrix with condition EA L/(T L0) ≈ 100: measured 3e-14 relative.
+    // 24 Schur steps of a matrix with condition EA L/(T L0) ≈ 100: measured 1.3e-13 relative.
     assert!(
         (k0 - truth).norm() <= 1e-12 * truth.norm(),
         "{k0} vs {truth}"
@@ -157,7 +158,7 @@ fn condensed_end_stiffness_at_rest_is_the_springs_in_series() {
     let (kw, count) = chain.condensed(w);
     assert_eq!(count, 0);
     let slope = (k0 - kw) / (w * w);
-    // The next term is of relative size (ω/ω_1)² = 1e-4: measured 3e-5.
+    // The next term is of relative size (ω/ω_1)² = 1e-4: measured 9.3e-5.
     assert!(
         (slope - Matrix3::identity() * ms).norm() <= 1e-3 * ms,
         "{slope} vs {ms}"
@@ -193,11 +194,11 @@ fn heavy_chain_static_stiffness_converges_to_the_elastic_catenary() {
         let (k, _) = FeCable::new(&cs, 0.064, n_el).unwrap().condensed(0.0);
         errors.push((k - truth).norm() / truth.norm());
     }
-    // Measured 2.0e-3 with 10 elements.
-    assert!(errors[0] < 1e-2, "{errors:?}");
+    // Measured 2.7e-4 with 10 elements (then 6.8e-5, 1.7e-5, 4.3e-6).
+    assert!(errors[0] < 2e-3, "{errors:?}");
     for pair in errors.windows(2) {
         let rate = (pair[0] / pair[1]).log2();
-        // Second order in the element length: measured 1.99-2.00.
+        // Second order in the element length: measured 2.00 (errors down 4.00x per halving).
         assert!((rate - 2.0).abs() < 0.05, "rate {rate} in {errors:?}");
     }
 }

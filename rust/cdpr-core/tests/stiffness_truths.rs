@@ -88,8 +88,8 @@ fn spring_model_is_the_classic_wrench_matrix_product() {
             truth += g * g.transpose() * (cab.ea / cs.l0);
         }
         let k = cartesian(&robot, &st, StiffnessModel::Spring).unwrap();
-        // Same sums in another order: measured 1e-16.
-        assert!(rel(&k, &truth) < 1e-13, "{}", rel(&k, &truth));
+        // Same sums in another order: measured 5.2e-17 to 8.5e-17.
+        assert!(rel(&k, &truth) < 1e-15, "{}", rel(&k, &truth));
     }
 }
 
@@ -134,8 +134,8 @@ fn catenary_stiffness_is_symmetric_at_equilibrium() {
         .unwrap();
         let k = cartesian(&robot, &st, StiffnessModel::Catenary).unwrap();
         let asym = (&k - k.transpose()).norm() / k.norm();
-        // Equilibrium to rtol 1e-12 of the weight: measured < 1e-12.
-        assert!(asym < 1e-10, "asymmetry {asym}");
+        // Symmetric by construction up to round-off: measured 2.5e-17 to 7.6e-17.
+        assert!(asym < 1e-15, "asymmetry {asym}");
     }
 }
 

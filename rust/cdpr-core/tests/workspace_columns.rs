@@ -80,9 +80,9 @@ fn sweep_columns_equal_per_pose_calls() {
         ] {
             let ev = (&minv * kk).complex_eigenvalues();
             let w2 = ev.iter().map(|z| z.re).fold(f64::INFINITY, f64::min);
-            // Two eigen solvers on a 6×6 with a spread of ~1e3: measured < 1e-12.
+            // Two eigen solvers on a 6×6 with a spread of ~1e3: measured 0 to 1.1e-14.
             assert!(
-                (col / w2.sqrt() - 1.0).abs() < 1e-10,
+                (col / w2.sqrt() - 1.0).abs() < 1e-13,
                 "{col} vs {}",
                 w2.sqrt()
             );
