@@ -161,6 +161,27 @@ pub fn check_len(field: &str, len: usize, n: usize) -> Result<(), CdprError> {
     }
 }
 
+/// The number of items of pose arrays `(n, 6)` with their wrenches `(n, 6)` and added masses
+/// `(n,)`, checked.
+fn pose_rows(poses: &[f64], wrenches: &[f64], added_mass: &[f64]) -> Result<usize, CdprError> {
+    let n = rows("poses", poses, 6)?;
+    check_len("wrench", rows("wrench", wrenches, 6)?, n)?;
+    check_len("added_mass", added_mass.len(), n)?;
+    Ok(n)
+}
+
+/// Pose and load of item `k` of checked pose arrays.
+fn pose_and_load(
+    poses: &[f64],
+    wrenches: &[f64],
+    added_mass: &[f64],
+    k: usize,
+) -> Result<(Pose, Load), CdprError> {
+    let pose = Pose::from_slice("pose", &poses[6 * k..6 * k + 6])?;
+    let load = Load::from_slice(&wrenches[6 * k..6 * k + 6], added_mass[k])?;
+    Ok((pose, load))
+}
+
 /// Inverse statics of `n` poses (`poses` `(n, 6)`, `wrenches` `(n, 6)`, `added_mass` `(n,)`),
 /// each item with its stability (`false` where it cannot be evaluated).
 ///
@@ -175,12 +196,9 @@ pub fn inverse_batch(
     opts: &StaticsOptions,
     parallel: bool,
 ) -> Result<Vec<StaticsItem>, CdprError> {
-    let n = rows("poses", poses, 6)?;
-    check_len("wrench", rows("wrench", wrenches, 6)?, n)?;
-    check_len("added_mass", added_mass.len(), n)?;
+    let n = pose_rows(poses, wrenches, added_mass)?;
     map_indexed(n, parallel, |k| {
-        let pose = Pose::from_slice("pose", &poses[6 * k..6 * k + 6])?;
-        let load = Load::from_slice(&wrenches[6 * k..6 * k + 6], added_mass[k])?;
+        let (pose, load) = pose_and_load(poses, wrenches, added_mass, k)?;
         let st = inverse(robot, &pose, model, &load, opts)?;
         let stable = is_stable(robot, &st).unwrap_or(false);
         Ok((st, stable))
@@ -230,8 +248,10 @@ pub const PATH_SEGMENT: usize = 64;
 
 /// Inverse statics along an ordered path of `n` poses (arrays as in [`inverse_batch`]), each
 /// pose warm-started from the solution of the pose before it ([`inverse_from`]) within
-/// segments of [`PATH_SEGMENT`] poses; a pose after a failed one starts cold. Each solution
-/// is the one [`inverse_batch`] gives, to the solve's tolerance (docs/statics.md#trajectories).
+/// segments of [`PATH_SEGMENT`] poses; a pose after a failed one starts cold, and a warm start
+/// that fails is retried cold. Each solution is the one [`inverse_batch`] gives, to the solve's
+/// tolerance, except on the workspace boundary, where the warm start can find a solution the
+/// cold iteration misses (docs/statics.md#trajectories).
 ///
 /// # Errors
 /// As [`inverse_batch`].
@@ -244,17 +264,22 @@ pub fn inverse_path(
     opts: &StaticsOptions,
     parallel: bool,
 ) -> Result<Vec<StaticsItem>, CdprError> {
-    let n = rows("poses", poses, 6)?;
-    check_len("wrench", rows("wrench", wrenches, 6)?, n)?;
-    check_len("added_mass", added_mass.len(), n)?;
+    let n = pose_rows(poses, wrenches, added_mass)?;
     let segments = n.div_ceil(PATH_SEGMENT);
     let parts = map_indexed(segments, parallel, |s| {
         let mut out: Vec<StaticsItem> = Vec::with_capacity(PATH_SEGMENT);
         let mut previous: Option<Statics> = None;
         for k in s * PATH_SEGMENT..((s + 1) * PATH_SEGMENT).min(n) {
-            let item = Pose::from_slice("pose", &poses[6 * k..6 * k + 6]).and_then(|pose| {
-                let load = Load::from_slice(&wrenches[6 * k..6 * k + 6], added_mass[k])?;
-                inverse_from(robot, &pose, model, &load, opts, previous.as_ref())
+            let item = pose_and_load(poses, wrenches, added_mass, k).and_then(|(pose, load)| {
+                // A warm start that fails is retried cold: a pose is reported failed only
+                // where the cold solve fails too.
+                inverse_from(robot, &pose, model, &load, opts, previous.as_ref()).or_else(|e| {
+                    if previous.is_some() {
+                        inverse(robot, &pose, model, &load, opts)
+                    } else {
+                        Err(e)
+                    }
+                })
             });
             previous = item.as_ref().ok().cloned();
             out.push(item.map(|st| {
