@@ -1173,6 +1173,71 @@ pub fn is_stable(robot: &Robot, st: &Statics) -> Result<bool, CdprError> {
 mod tests {
     use super::*;
 
+    /// A curve point reaches B with the asked tension, and its tangent is the derivative of
+    /// `(fx, fz, l0)` along the force curve (central differences of neighbouring points).
+    fn check_curve_point(x: f64, z: f64, weight: f64, ea: f64, tau: f64) {
+        let plane = CablePlane {
+            u: Vector3::x(),
+            v: Vector3::y(),
+            x,
+            z,
+        };
+        let opts = SolveOptions::default();
+        let p = curve_point(&plane, weight, ea, tau, None, &opts).unwrap();
+        let e = p.state.endpoint();
+        let chord = x.hypot(z);
+        // Newton to the round-off floor: measured at most 2.8e-16 of the chord, 1.4e-16 of τ.
+        assert!((e[0] - x).abs() <= 2e-15 * chord && (e[1] - z).abs() <= 2e-15 * chord);
+        assert!(
+            (p.state.tau_b - tau).abs() <= 1e-15 * tau,
+            "{} vs {tau}",
+            p.state.tau_b
+        );
+        if x == 0.0 {
+            assert_eq!(p.state.fx, 0.0);
+        }
+        let h = 1e-5 * tau;
+        let a = curve_point(&plane, weight, ea, tau + h, None, &opts)
+            .unwrap()
+            .state;
+        let b = curve_point(&plane, weight, ea, tau - h, None, &opts)
+            .unwrap()
+            .state;
+        let fd = Vector3::new(a.fx - b.fx, a.fz - b.fz, a.cable.l0 - b.cable.l0) / (2.0 * h);
+        // Central difference of step 1e-5 τ: truncation ~1e-10 relative; measured at most 9.2e-12.
+        let scale = Vector3::new(1.0, 1.0, chord / tau);
+        for k in 0..3 {
+            let err = (p.tangent[k] - fd[k]).abs() / scale[k];
+            assert!(
+                err <= 1e-10,
+                "x {x} z {z}: tangent[{k}] {} vs {}",
+                p.tangent[k],
+                fd[k]
+            );
+        }
+    }
+
+    #[test]
+    fn curve_points_reach_b_with_the_tension_and_their_tangent_is_the_derivative() {
+        check_curve_point(6.0, -2.0, 5.0, 2e5, 400.0); // sagging, B below A
+        check_curve_point(6.0, 3.0, 5.0, 2e5, 400.0); // B above A
+        check_curve_point(0.0, -4.0, 5.0, 2e5, 300.0); // vertical, hanging from A
+        check_curve_point(0.0, 4.0, 5.0, 2e5, 300.0); // vertical, standing on A
+                                                      // Below the lowest tension of the span: no cable length gives it.
+        let plane = CablePlane {
+            u: Vector3::x(),
+            v: Vector3::y(),
+            x: 10.0,
+            z: 0.0,
+        };
+        let opts = SolveOptions::default();
+        let knee = inextensible_knee(&plane, 5.0);
+        assert!(matches!(
+            curve_point(&plane, 5.0, 2e5, 0.5 * knee, None, &opts),
+            Err(CdprError::Slack { .. })
+        ));
+    }
+
     #[test]
     fn lowest_tension_of_a_sagging_cable_is_a_minimum_over_lengths() {
         let plane = CablePlane::new(&Vector3::zeros(), &Vector3::new(1.103, 0.0, -1.298)).unwrap();
