@@ -59,11 +59,13 @@ __all__ = [
     "dynamic_stiffness",
     "frequency_response",
     "frf_peaks",
+    "lever_matrices",
     "log_determinant",
     "mac_matrix",
     "mass_matrix",
     "match_modes",
     "natural_frequencies",
+    "null_vectors",
     "wittrick_williams_roots",
 ]
 
@@ -898,15 +900,58 @@ class Modes:
         return cls(**modes_fields(read(path), str(os.fspath(path))))
 
 
-def _lever_matrices(robot: Robot, statics: StaticsResult) -> FloatArray:
-    """``G_i`` (m, 3, dof): attachment motion per platform motion."""
-    m, dof = robot.m, robot.dof
-    g = np.zeros((m, 3, dof))
-    g[:, :, :3] = np.eye(3)
+def lever_matrices(levers: FloatArray, dof: int) -> FloatArray:
+    """``G_i = [I, −[r_i]×]`` (attachment motion per platform motion) from lever arms ``r_i``.
+
+    Parameters
+    ----------
+    levers : numpy.ndarray, shape (..., m, 3)
+        Lever arms from the platform's reference point to the attachments, world frame [m].
+    dof : int
+        6 (rigid platform) or 3 (point: ``G_i = I``).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., m, 3, dof)
+    """
+    r = np.asarray(levers, dtype=np.float64)
+    g = np.zeros((*r.shape, dof))
+    g[..., :3] = np.eye(3)
     if dof == 6:
-        r = statics.pose.transform(robot.attachments) - statics.pose.position
-        g[:, :, 3:] = -skew(r)
+        g[..., 3:] = -skew(r.reshape(-1, 3)).reshape(*r.shape, 3)
     return g
+
+
+def null_vectors(kr: FloatArray, place: NDArray[np.intp], mass: FloatArray) -> FloatArray:
+    """Mode shapes at natural frequencies: null vectors of ``K_R``, unit platform modal mass.
+
+    Parameters
+    ----------
+    kr : numpy.ndarray, shape (k, dof, dof)
+        The undamped robot DSM at each natural frequency.
+    place : numpy.ndarray of int, shape (k,)
+        Which eigenvector: that of the ``place``-th smallest ``|λ|`` (0 for a single mode, the
+        mode's place within its group of coincident frequencies otherwise).
+    mass : numpy.ndarray, shape (dof, dof) or (k, dof, dof)
+        Platform mass matrix (shared or per entry).
+
+    Returns
+    -------
+    numpy.ndarray, shape (k, dof)
+        ``φ`` with ``φᵀ M_p φ = 1`` (docs/dynamics.md#mode-shapes-and-labels).
+    """
+    lam, vec = np.linalg.eigh(kr)
+    order = np.argsort(np.abs(lam), axis=1)
+    rows = np.arange(kr.shape[0])
+    phi = vec[rows, :, order[rows, place]]
+    spec = "ij" if mass.ndim == 2 else "kij"
+    return np.asarray(phi / np.sqrt(np.einsum(f"ki,{spec},kj->k", phi, mass, phi))[:, None])
+
+
+def _lever_matrices(robot: Robot, statics: StaticsResult) -> FloatArray:
+    """``G_i`` (m, 3, dof) of ``robot`` at the pose of ``statics``."""
+    r = statics.pose.transform(robot.attachments) - statics.pose.position
+    return lever_matrices(r.reshape(robot.m, 3), robot.dof)
 
 
 def _directions(shapes: FloatArray, mass: FloatArray, rot: FloatArray) -> list[str]:
@@ -1410,14 +1455,10 @@ def _shapes(
         start[i : i + int(mult[i])] = i
         i += int(mult[i])
     pos = np.arange(n) - start
-    lam, vec = np.linalg.eigh(kr)
-    order = np.argsort(np.abs(lam), axis=1)
     # More coincident modes than platform DOF, or a cable's clamped frequency within the
     # bracket (J0 jumps): the platform is at rest, a pure cable mode.
     moving = np.flatnonzero((pos < dof) & (j0_hi == j0_lo))
-    src = start[moving]
-    phi = vec[src, :, order[src, pos[moving]]]
-    phi = phi / np.sqrt(np.einsum("ki,ij,kj->k", phi, mass, phi))[:, None]
+    phi = null_vectors(kr[start[moving]], pos[moving], mass)
 
     def j0_of(w: FloatArray, _: NDArray[np.intp]) -> NDArray[np.int64]:
         return np.asarray(core.counts(np.ascontiguousarray(w), fe=fe)[0])

@@ -26,9 +26,10 @@ from .dynamics import (
     PLATFORM_THRESHOLD,
     bracketed_roots,
     cable_energy,
+    lever_matrices,
+    null_vectors,
 )
 from .errors import STATUS_DEGENERATE, STATUS_NOT_CONVERGED, STATUS_OK
-from .pose import skew
 
 __all__ = ["MAX_SEARCH_MODES", "first_platform_modes"]
 
@@ -48,16 +49,6 @@ tolerance and their shares computed again)."""
 _SCREEN_MARGIN = 0.05
 _BOUND_EVERY = 8
 """Rounds between evaluations of the completeness bound (a batched 6×6 eigenvalue problem)."""
-
-
-def _levers(levers: FloatArray, dof: int) -> FloatArray:
-    """``G_i`` (k, m, 3, dof) from the lever arms ``r_i`` (k, m, 3) [m]."""
-    k, m, _ = levers.shape
-    g = np.zeros((k, m, 3, dof))
-    g[..., :3] = np.eye(3)
-    if dof == 6:
-        g[..., 3:] = -skew(levers.reshape(-1, 3)).reshape(k, m, 3, 3)
-    return g
 
 
 def _crossing_eigenvalue(
@@ -160,7 +151,7 @@ def first_platform_modes(
         )
     mass, levers = core.platform(items)
     dof = mass.shape[1]
-    g = _levers(np.asarray(levers), dof)
+    g = lever_matrices(np.asarray(levers), dof)
     chol = np.linalg.cholesky(mass)
     cum = np.zeros((k, dof, dof))  # Σ Lᵀψψᵀ L of the modes found
     lo = np.zeros(k)
@@ -185,11 +176,7 @@ def first_platform_modes(
         if e.size == 0:
             return np.zeros(0), np.zeros((0, dof))
         kr = np.asarray(core.undamped(items[e], np.ascontiguousarray(root)))
-        lam, vec = np.linalg.eigh(kr.reshape(-1, dof, dof))
-        order = np.argsort(np.abs(lam), axis=1)
-        rows = np.arange(e.size)
-        phi = vec[rows, :, order[rows, place]]
-        phi /= np.sqrt(np.einsum("ki,kij,kj->k", phi, mass[e], phi))[:, None]
+        phi = null_vectors(kr.reshape(-1, dof, dof), place, mass[e])
 
         def j0_of(w: FloatArray, sel: NDArray[np.intp]) -> IntArray:
             return count(w, e[sel])[0]
