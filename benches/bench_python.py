@@ -64,6 +64,20 @@ sweep
     running every case once (interleaved, so that other work on the machine skews all cases
     alike).
 
+design
+    A design study of CoGiRo (docs/design.md#checks-and-speed): 100 designs (5 cable diameters
+    x 2 materials x 5 exit-point scales x 2 tension bounds) x 500 poses (10x10x5 over x ±3 m,
+    y ±2 m, z 1.2-2.8 m), each with its first platform frequency and pose error
+    (``design.sweep_designs``): locally (designs in turn, each sweep on both cores) and on a
+    2-worker ``distributed.LocalCluster`` (one design per task, one thread each), the two
+    datasets compared. One run each (the whole study is the unit; about a minute).
+identification
+    One identification of EA and the loss factor of CoGiRo from 10 measured natural
+    frequencies and damping ratios at 4 poses (docs/identification.md#checks-and-speed):
+    ``identification.fit`` with 3 starts and the mode pairing, on synthetic measurements of a
+    "real" CoGiRo (EA x 1.3, loss factor 0.02) with 1 % frequency noise; the recovered values
+    against the truth.
+
 Every section is registered with ``@section("name")``; it returns one table or a list of
 tables.
 """
@@ -1336,6 +1350,166 @@ def bench_sweep(cfg: Config) -> SectionResult:
         else "no feasible pose",
         f"median of {repeats} interleaved rounds after a warm-up round; {os.cpu_count()} logical "
         f"CPUs; load average {_load_average()}",
+    ]
+    return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
+
+
+DESIGN_GRID = {"x": (-3.0, 3.0, 10), "y": (-2.0, 2.0, 10), "z": (1.2, 2.8, 5)}
+"""The CoGiRo poses of the design section (10×10×5, docs/design.md#checks-and-speed)."""
+DESIGN_LEVELS: dict[str, list[Any]] = {
+    "diameter": [0.004, 0.006, 0.008, 0.010, 0.012],
+    "material": ["steel", "dyneema"],
+    "exit_scale": [0.9, 0.95, 1.0, 1.05, 1.1],
+    "tension_max": [2.0e4, 4.0e4],
+}
+"""The 100 designs of the design section (full factorial)."""
+
+
+def _same_dataset(a: Any, b: Any) -> bool:
+    """Every variable of two design datasets equal (NaN equal to NaN)."""
+    if set(a.data_vars) != set(b.data_vars):
+        return False
+    for k in a.data_vars:
+        x, y = np.asarray(a[k]), np.asarray(b[k])
+        if x.dtype.kind == "f":
+            if not np.array_equal(x, y, equal_nan=True):
+                return False
+        elif not np.array_equal(x, y):
+            return False
+    return True
+
+
+@section("design")
+def bench_design(cfg: Config) -> SectionResult:
+    """100 CoGiRo designs × 500 poses: locally and on a 2-worker LocalCluster."""
+    title = "Design study (CoGiRo, 100 designs x 500 poses, platform frequency + pose error)"
+    base = "design.sweep_designs, local"
+    robot, why = _load_robot("cogiro")
+    if robot is None:
+        return SectionResult(
+            title=title, rows=[Row(method=base, solves=0, seconds=None, note=why)], baseline=base
+        )
+    from cdpr_fast import design, workspace
+
+    poses = np.asarray(workspace.grid(robot, **DESIGN_GRID)).reshape(-1, 6)  # type: ignore[arg-type]
+    designs = design.full_factorial(DESIGN_LEVELS)
+    n = len(designs) * poses.shape[0]
+
+    def run(client: Any = None) -> Any:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # failed poses are counted from the statuses
+            return design.sweep_designs(robot, designs, poses, client=client)
+
+    design.evaluate(robot, designs[0], poses[:20])  # imports and first-call costs
+    t0 = time.perf_counter()
+    local = run()
+    t_local = time.perf_counter() - t0
+    rows = [Row(method=base, solves=n, seconds=t_local)]
+    notes = [
+        f"{len(designs)} designs x {poses.shape[0]} poses: {t_local:.1f} s locally "
+        f"(target <= 60 s), {t_local / len(designs):.2f} s per design, "
+        f"{1e3 * t_local / n:.2f} ms per design-pose",
+    ]
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError as exc:
+        rows.append(
+            Row(
+                method="design.sweep_designs, LocalCluster 2 workers",
+                solves=n,
+                seconds=None,
+                note=f"distributed not installed ({exc})",
+            )
+        )
+    else:
+        with (
+            LocalCluster(
+                n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            ) as cluster,
+            Client(cluster) as client,
+        ):
+            run(client)  # workers import the package and warm up
+            t0 = time.perf_counter()
+            remote = run(client)
+            t_dask = time.perf_counter() - t0
+        same = _same_dataset(local, remote)
+        rows.append(
+            Row(
+                method="design.sweep_designs, LocalCluster 2 workers",
+                solves=n,
+                seconds=t_dask,
+                note=f"identical to local: {same}",
+            )
+        )
+        notes.append(
+            f"2-worker LocalCluster {t_dask:.1f} s: speed-up {t_local / t_dask:.2f}x over the "
+            "local run (which already runs each sweep's Rust work on both cores)"
+        )
+    ok = np.asarray(local["status"]) == "ok"
+    f = np.asarray(local["worst_platform_frequency"])[ok]
+    notes.append(
+        f"{int(ok.sum())} designs ok; worst platform frequency over the designs "
+        f"{np.nanmin(f):.2f}-{np.nanmax(f[np.isfinite(f)]):.2f} Hz; load average "
+        f"{_load_average()}"
+    )
+    return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
+
+
+@section("identification")
+def bench_identification(cfg: Config) -> SectionResult:
+    """One fit of EA and the loss factor of CoGiRo to 10 noisy natural frequencies."""
+    title = "Identification (CoGiRo, EA and loss factor from 10 measured modes)"
+    base = "identification.fit, 3 starts"
+    robot, why = _load_robot("cogiro")
+    if robot is None:
+        return SectionResult(
+            title=title, rows=[Row(method=base, solves=0, seconds=None, note=why)], baseline=base
+        )
+    from cdpr_fast import dynamics, identification, statics
+
+    ea_factor, eta_true = 1.3, 0.02
+    truth = robot.with_cable_properties(axial_stiffness=robot.axial_stiffness[0] * ea_factor)
+    home = np.r_[robot.home_pose.position, 0.0, 0.0, 0.0]
+    steps = ([0, 0, 0], [1.0, 0, 0], [0, 1.0, 0], [-1.0, -0.5, 0.5])
+    rng = np.random.default_rng(cfg.seed)
+    meas = []
+    for step in steps:
+        pose = home + np.r_[step, 0.0, 0.0, 0.0]
+        st = statics.inverse_statics(truth, pose)
+        md = dynamics.natural_frequencies(truth, st, platform_modes=3)
+        zeta = identification.modal_damping(truth, st, md, eta_true)
+        for f, z in zip(md.frequencies, zeta, strict=True):
+            meas.append(
+                identification.ModeMeasurement(
+                    pose,
+                    f * (1 + 0.01 * rng.standard_normal()),
+                    damping_ratio=z * (1 + 0.05 * rng.standard_normal()),
+                    sigma_frequency=0.01,
+                    sigma_damping=0.05,
+                )
+            )
+    meas = meas[:10]
+    times: list[float] = []
+    t, res = median_time(
+        lambda: identification.fit(robot, meas, starts=3, seed=0),
+        max(1, min(cfg.repeats, 3)),
+        times=times,
+    )
+    ea_true = robot.axial_stiffness[0] * ea_factor
+    rows = [
+        Row(
+            method=base,
+            solves=1,
+            seconds=t,
+            max_rel_diff=abs(res.values[0] / ea_true - 1),
+            note="max rel diff: fitted EA vs the truth",
+        )
+    ]
+    notes = [
+        f"one fit {t:.2f} s (best {min(times):.2f} s; target <= 5 s); EA {res.values[0]:.4g} N "
+        f"(truth {ea_true:.4g}, error {100 * (res.values[0] / ea_true - 1):+.2f} %), "
+        f"loss factor {res.loss_factor:.4f} (truth {eta_true}, error "
+        f"{100 * (res.loss_factor / eta_true - 1):+.1f} %)",
     ]
     return SectionResult(title=title, rows=rows, baseline=base, notes=notes)
 
