@@ -291,6 +291,82 @@ def test_fit_to_an_frf(cogiro):
     assert abs(res.loss_factor / ETA_TRUE - 1) < 0.01
 
 
+PER_CABLE_FACTORS = np.array([1.3, 1.1, 0.9, 1.2, 1.0, 1.25, 0.95, 1.15])
+"""The "real" CoGiRo's EA factor of each cable c1..c8."""
+
+
+def test_fit_recovers_per_cable_ea_from_modes_at_six_poses(cogiro):
+    """One EA per cable from 32 platform modes at 6 poses (0.1 % noise): each within 3 %.
+
+    Off-centre poses load the cables unequally, so each cable's EA moves the modes of each
+    pose differently and the 8 factors are identifiable. Measured: errors up to 1.4 %,
+    standard errors 0.4–1.1 %; 3 % is about 2 x the largest error and 3 x its SE.
+    """
+    truth = cogiro.with_cables(
+        [
+            c.replace(axial_stiffness=c.axial_stiffness * k)
+            for c, k in zip(cogiro.cables, PER_CABLE_FACTORS, strict=True)
+        ]
+    )
+    home = np.r_[cogiro.home_pose.position, 0.0, 0.0, 0.0]
+    steps = ([0, 0, 0], [1, 0, 0], [0, 1, 0], [-1, -0.5, 0.5], [1, -1, 0], [-1, 1, -0.5])
+    rng = np.random.default_rng(0)
+    meas = []
+    for s in steps:
+        p = home + np.r_[s, 0.0, 0.0, 0.0]
+        md = D.natural_frequencies(truth, S.inverse_statics(truth, p), platform_modes=6)
+        meas += [
+            I.ModeMeasurement(
+                p,
+                f * (1 + 1e-3 * rng.standard_normal()),
+                mode_number=int(n),
+                sigma_frequency=1e-3,
+            )
+            for f, n in zip(md.frequencies, md.mode_numbers, strict=True)
+        ]
+    assert len(meas) >= 30
+    res = I.fit(cogiro, meas, axial_stiffness="per_cable", loss_factor=False, starts=1)
+    assert res.names == tuple(f"axial_stiffness[{c}]" for c in cogiro.cable_names)
+    np.testing.assert_allclose(res.factors, PER_CABLE_FACTORS, rtol=0.03)
+    np.testing.assert_allclose(res.robot.axial_stiffness, res.values, rtol=1e-12)
+    se = res.standard_errors / res.values
+    assert np.all((se > 1e-4) & (se < 0.03)), se
+
+
+def test_fit_recovers_linear_density_with_ea_from_cable_and_platform_modes(cogiro):
+    """ρ × 1.2 and EA × 1.1 from the 4 lowest (cable) and 3 platform modes at 3 poses.
+
+    The cable modes fix ρ (their frequencies go as √(T/ρ) with T set by the weight), the
+    platform modes then EA. 0.2 % noise; measured errors 0.18 % (EA) and 0.09 % (ρ), standard
+    errors 0.09 % and 0.06 %: 1 % is 5 x the larger error.
+    """
+    truth = cogiro.with_cable_properties(
+        axial_stiffness=cogiro.axial_stiffness[0] * 1.1,
+        linear_density=cogiro.linear_density[0] * 1.2,
+    )
+    rng = np.random.default_rng(1)
+    meas = []
+    for p in (_poses(cogiro)[0], _poses(cogiro)[1], _poses(cogiro)[3]):
+        st = S.inverse_statics(truth, p)
+        plat = D.natural_frequencies(truth, st, platform_modes=3)
+        low = D.natural_frequencies(truth, st, n_modes=4)
+        rows = [
+            *zip(plat.frequencies, plat.mode_numbers, strict=True),
+            *zip(low.frequencies, range(1, 5), strict=True),
+        ]
+        meas += [
+            I.ModeMeasurement(
+                p, f * (1 + 2e-3 * rng.standard_normal()), mode_number=int(n), sigma_frequency=2e-3
+            )
+            for f, n in rows
+        ]
+    res = I.fit(cogiro, meas, loss_factor=False, linear_density=True, starts=1)
+    assert res.names == ("axial_stiffness", "linear_density")
+    np.testing.assert_allclose(res.factors, [1.1, 1.2], rtol=0.01)
+    np.testing.assert_allclose(res.robot.linear_density, res.values[1], rtol=1e-12)
+    assert np.all(res.standard_errors / res.values < 0.01)
+
+
 def test_write_robot_reads_back_as_the_fitted_robot(cogiro, truth_modes, tmp_path):
     res = I.fit(cogiro, _measurements(truth_modes[:3], seed=1, numbered=True), starts=1)
     path = I.write_robot(res, tmp_path / "fitted.toml")
