@@ -9,7 +9,9 @@ Synthetic measurements are the model's predictions at known parameters with seed
 from __future__ import annotations
 
 import math
+import re
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -391,3 +393,93 @@ def test_fit_refuses_bad_arguments(cogiro, truth_modes):
         warnings.simplefilter("error")
         with pytest.raises(InvalidInputError, match="frequency"):
             I.ModeMeasurement(cogiro.home_pose, -1.0)
+
+
+# -- the measurement manifest --------------------------------------------------------------
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cogiro_measurements"
+
+
+def test_read_measurements_of_the_example_manifest():
+    meas = I.read_measurements(EXAMPLE / "measurements.toml")
+    kinds = [type(m).__name__ for m in meas]
+    assert kinds == ["ModeMeasurement"] * 6 + ["FrfMeasurement", "PoseErrorMeasurement"]
+    first = meas[0]
+    assert isinstance(first, I.ModeMeasurement)
+    assert first.damping_ratio is not None and first.sigma_frequency == 0.002
+    frf = meas[6]
+    assert isinstance(frf, I.FrfMeasurement)
+    assert (frf.frf.output, frf.frf.input, frf.sigma) == ("z", "z", 0.01)
+    assert frf.frf.frequencies.size == 80
+    np.testing.assert_array_equal(frf.frf.values, I.read_frf(EXAMPLE / "h_zz.csv").values)
+
+
+@pytest.mark.parametrize(
+    ("text", "field", "needle"),
+    [
+        ('[[measurement]]\nkind = "mode"\npose = [0, 0, 2]', "measurement[0].kind", "modes"),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 0, 2]\nfrequencies = [5.0]\nfreq = 1',
+            "measurement[0].freq",
+            "unknown key",
+        ),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 0, 2]',
+            "measurement[0].frequencies",
+            "required",
+        ),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 0, 2]\nfrequencies = [5.0, -1.0]',
+            "measurement[0].frequencies[1]",
+            "-1.0",
+        ),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 2]\nfrequencies = [5.0]',
+            "measurement[0].pose",
+            "3 or 6",
+        ),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 0, 2]\nfrequencies = [5.0]\n'
+            "damping_ratios = [0.01, 0.02]",
+            "measurement[0].damping_ratios",
+            "expected 1 number, got 2",
+        ),
+        (
+            '[[measurement]]\nkind = "frf"\npose = [0, 0, 2]\nfile = "none.csv"\noutput = "z"',
+            "measurement[0].file",
+            "no such file",
+        ),
+        (
+            '[[measurement]]\nkind = "frf"\npose = [0, 0, 2]\nfile = "h.csv"\noutput = "q"',
+            "measurement[0].output",
+            "x, y, z",
+        ),
+        (
+            '[[measurement]]\nkind = "pose_error"\npose = [0, 0, 2]\nload = "heavy"\n'
+            "displacement = [0, 0, 0]",
+            "measurement[0].load",
+            "heavy",
+        ),
+        ("[robot]\nname = 1", "robot", "unknown key"),
+        ("", "measurement", "at least one"),
+        ("[[measurement]\n", "path", "TOML"),
+    ],
+)
+def test_read_measurements_names_the_bad_field(tmp_path, text, field, needle):
+    path = tmp_path / "m.toml"
+    path.write_text(text + "\n")
+    with pytest.raises(InvalidInputError, match=re.escape(needle)) as info:
+        I.read_measurements(path)
+    assert info.value.field == field
+
+
+def test_read_measurements_frf_band(tmp_path):
+    _sample_frf().to_csv(tmp_path / "h.csv")
+    (tmp_path / "m.toml").write_text(
+        '[[measurement]]\nkind = "frf"\npose = [0, 0, 2, 0, 0, 0]\nfile = "h.csv"\n'
+        'output = "z"\nfmin = 1.5\nfmax = 2.5\nsigma = 0.02\n'
+    )
+    (m,) = I.read_measurements(tmp_path / "m.toml")
+    assert isinstance(m, I.FrfMeasurement)
+    np.testing.assert_allclose(m.frf.frequencies, [1.6, 1.8, 2.0, 2.2, 2.4])
+    assert (m.frf.input, m.sigma) == ("z", 0.02)

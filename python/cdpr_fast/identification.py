@@ -40,19 +40,27 @@ from .statics import StaticsResult, inverse_statics, pose_array, pose_error
 
 __all__ = [
     "DOF_LABELS",
+    "MANIFEST_KEYS",
+    "MEASUREMENT_KINDS",
+    "Comparison",
     "FitResult",
+    "FrfComparison",
     "FrfKind",
     "FrfMeasurement",
     "IdentifiedMode",
     "MeasuredFrf",
+    "ModeComparison",
     "ModeMeasurement",
     "ModePairing",
+    "PoseErrorComparison",
     "PoseErrorMeasurement",
+    "compare",
     "fit",
     "identify_modes",
     "modal_damping",
     "pair_modes",
     "read_frf",
+    "read_measurements",
     "write_robot",
 ]
 
@@ -990,6 +998,230 @@ Measurement = ModeMeasurement | FrfMeasurement | PoseErrorMeasurement
 
 
 # ---------------------------------------------------------------------------------------------
+# The measurement manifest (docs/identification.md#measurement-files)
+# ---------------------------------------------------------------------------------------------
+
+MEASUREMENT_KINDS: tuple[str, ...] = ("modes", "frf", "pose_error")
+"""The ``kind`` of an entry of a measurement manifest."""
+
+MANIFEST_KEYS: dict[str, tuple[str, ...]] = {
+    "modes": (
+        "kind",
+        "pose",
+        "frequencies",
+        "damping_ratios",
+        "mode_numbers",
+        "sigma_frequency",
+        "sigma_damping",
+    ),
+    "frf": (
+        "kind",
+        "pose",
+        "file",
+        "output",
+        "input",
+        "frf_kind",
+        "variable",
+        "fmin",
+        "fmax",
+        "sigma",
+    ),
+    "pose_error": ("kind", "pose", "load", "displacement", "sigma"),
+}
+"""The keys an entry of each kind may have (any other is an error)."""
+
+_REQUIRED_KEYS: dict[str, tuple[str, ...]] = {
+    "modes": ("pose", "frequencies"),
+    "frf": ("pose", "file", "output"),
+    "pose_error": ("pose", "load", "displacement"),
+}
+
+
+def _number(name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise _invalid(name, f"expected a number, got {_shown(value)}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise _invalid(name, f"expected a finite number, got {x!r}", x)
+    return x
+
+
+def _number_list(name: str, value: object, sizes: Sequence[int] | None = None) -> list[float]:
+    if not isinstance(value, list) or not value:
+        raise _invalid(name, f"expected a non-empty list of numbers, got {_shown(value)}")
+    if sizes is not None and len(value) not in sizes:
+        expected = " or ".join(str(n) for n in sizes)
+        plural = "" if list(sizes) == [1] else "s"
+        raise _invalid(name, f"expected {expected} number{plural}, got {len(value)}")
+    return [_number(f"{name}[{j}]", v) for j, v in enumerate(value)]
+
+
+def _label(name: str, value: object) -> str:
+    if not isinstance(value, str) or value.strip().lower() not in DOF_LABELS:
+        raise _invalid(name, f"expected one of {', '.join(DOF_LABELS)}, got {_shown(value)}")
+    return value.strip().lower()
+
+
+def _manifest_entry(name: str, entry: Mapping[str, Any], folder: Path) -> list[Measurement]:
+    kind = entry.get("kind")
+    if kind not in MEASUREMENT_KINDS:
+        raise _invalid(
+            f"{name}.kind", f"expected one of {', '.join(MEASUREMENT_KINDS)}, got {_shown(kind)}"
+        )
+    allowed = MANIFEST_KEYS[kind]
+    for key in entry:
+        if key not in allowed:
+            raise _invalid(
+                f"{name}.{key}",
+                f"unknown key of a {kind!r} entry (expected one of {', '.join(allowed)})",
+            )
+    for key in _REQUIRED_KEYS[kind]:
+        if key not in entry:
+            raise _invalid(f"{name}.{key}", f"required in a {kind!r} entry")
+    pose = _number_list(f"{name}.pose", entry["pose"], (3, 6))
+    if kind == "modes":
+        freqs = _number_list(f"{name}.frequencies", entry["frequencies"])
+        n = len(freqs)
+        for j, f in enumerate(freqs):
+            _positive_float(f"{name}.frequencies[{j}]", f)
+        zetas: list[float | None] = [None] * n
+        if "damping_ratios" in entry:
+            zetas = list(_number_list(f"{name}.damping_ratios", entry["damping_ratios"], (n,)))
+            for j, z in enumerate(zetas):
+                _positive_float(f"{name}.damping_ratios[{j}]", z)
+        numbers: list[int | None] = [None] * n
+        if "mode_numbers" in entry:
+            raw = entry["mode_numbers"]
+            if not isinstance(raw, list) or len(raw) != n:
+                raise _invalid(
+                    f"{name}.mode_numbers", f"expected {n} integers >= 1, got {_shown(raw)}"
+                )
+            for j, v in enumerate(raw):
+                if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                    raise _invalid(
+                        f"{name}.mode_numbers[{j}]", f"expected an integer >= 1, got {_shown(v)}"
+                    )
+            numbers = list(raw)
+        sig_f = _positive_float(f"{name}.sigma_frequency", entry.get("sigma_frequency", 0.01))
+        sig_z = _positive_float(f"{name}.sigma_damping", entry.get("sigma_damping", 0.1))
+        return [
+            ModeMeasurement(
+                pose,
+                f,
+                damping_ratio=z,
+                mode_number=k,
+                sigma_frequency=sig_f,
+                sigma_damping=sig_z,
+            )
+            for f, z, k in zip(freqs, zetas, numbers, strict=True)
+        ]
+    if kind == "frf":
+        file = entry["file"]
+        if not isinstance(file, str) or not file:
+            raise _invalid(f"{name}.file", f"expected a file name, got {_shown(file)}")
+        output = _label(f"{name}.output", entry["output"])
+        input_ = _label(f"{name}.input", entry["input"]) if "input" in entry else output
+        frf_kind = entry.get("frf_kind")
+        if frf_kind is not None and frf_kind not in FRF_KINDS:
+            raise _invalid(
+                f"{name}.frf_kind",
+                f"expected one of {', '.join(FRF_KINDS)}, got {_shown(frf_kind)}",
+            )
+        variable = entry.get("variable")
+        if variable is not None and not isinstance(variable, str):
+            raise _invalid(f"{name}.variable", f"expected a variable name, got {_shown(variable)}")
+        try:
+            frf = read_frf(
+                folder / file, output=output, input=input_, kind=frf_kind, variable=variable
+            )
+        except InvalidInputError as exc:
+            message = str(exc).removeprefix(f"{exc.field}: ") if exc.field else str(exc)
+            raise _invalid(f"{name}.file", message) from None
+        lo = _positive_float(f"{name}.fmin", entry["fmin"]) if "fmin" in entry else 0.0
+        hi = _positive_float(f"{name}.fmax", entry["fmax"]) if "fmax" in entry else math.inf
+        keep = (frf.frequencies >= lo) & (frf.frequencies <= hi)
+        if int(keep.sum()) < 3:
+            raise _invalid(
+                f"{name}.fmin", f"fewer than 3 frequencies of {file} lie in [{lo:g}, {hi:g}] Hz"
+            )
+        if not keep.all():
+            frf = MeasuredFrf(
+                frf.frequencies[keep], frf.values[keep], frf.output, frf.input, frf.kind
+            )
+        sigma = _positive_float(f"{name}.sigma", entry.get("sigma", 0.05))
+        return [FrfMeasurement(pose, frf, sigma=sigma)]
+    raw_load = entry["load"]
+    load: float | list[float]
+    if isinstance(raw_load, list):
+        load = _number_list(f"{name}.load", raw_load, (6,))
+    else:
+        load = _number(f"{name}.load", raw_load)
+    disp = _number_list(f"{name}.displacement", entry["displacement"], (3, 6))
+    sigma = _positive_float(f"{name}.sigma", entry.get("sigma", 1e-4))
+    return [PoseErrorMeasurement(pose, load, disp, sigma=sigma)]
+
+
+def read_measurements(path: str | os.PathLike[str]) -> list[Measurement]:
+    """Read a measurement manifest (TOML) into the measurements of :func:`fit`.
+
+    The file holds one ``[[measurement]]`` table per measurement, each with a ``kind`` and a
+    ``pose`` (``[x, y, z]`` or ``[x, y, z, rx, ry, rz]`` [m, rad]):
+
+    * ``kind = "modes"``: ``frequencies`` [Hz] and optionally ``damping_ratios`` (ζ),
+      ``mode_numbers`` (1-based, in the plain list of DSM modes), ``sigma_frequency``,
+      ``sigma_damping`` (relative): one :class:`ModeMeasurement` per frequency;
+    * ``kind = "frf"``: ``file`` (CSV or netCDF, :func:`read_frf`; relative to the manifest),
+      ``output`` and optionally ``input`` (platform DOF labels, :data:`DOF_LABELS`; default
+      the output), ``frf_kind`` (receptance, mobility, accelerance; default the file's),
+      ``variable`` (netCDF), ``fmin``, ``fmax`` [Hz] (the band used), ``sigma``;
+    * ``kind = "pose_error"``: ``load`` (added mass [kg] or a wrench of 6 numbers [N, N m]),
+      ``displacement`` (3 or 6 numbers [m, rad]) and optionally ``sigma`` [m or rad].
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The manifest (docs/identification.md#measurement-files).
+
+    Returns
+    -------
+    list of ModeMeasurement, FrfMeasurement, PoseErrorMeasurement
+        In the order of the file (a ``modes`` entry gives one per frequency).
+
+    Raises
+    ------
+    InvalidInputError
+        An unreadable file (``field`` ``"path"``), an unknown key, a missing or invalid field
+        (``field`` names it, e.g. ``"measurement[2].frequencies[0]"``), an FRF file that cannot
+        be read (``"measurement[k].file"``).
+    """
+    target = Path(path_argument("path", path))
+    try:
+        text = target.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise _invalid("path", f"{target}: cannot read the file ({exc})") from None
+    try:
+        import tomllib
+    except ImportError:  # pragma: no cover - Python 3.10
+        import tomli as tomllib  # type: ignore[no-redef]
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise _invalid("path", f"{target}: not a valid TOML file ({exc})") from None
+    for key in data:
+        if key != "measurement":
+            raise _invalid(key, f"{target}: unknown key (expected [[measurement]] tables)")
+    entries = data.get("measurement")
+    if not isinstance(entries, list) or not entries:
+        raise _invalid("measurement", f"{target}: expected at least one [[measurement]] table")
+    out: list[Measurement] = []
+    for i, entry in enumerate(entries):
+        if not isinstance(entry, dict):
+            raise _invalid(f"measurement[{i}]", f"expected a table, got {_shown(entry)}")
+        out += _manifest_entry(f"measurement[{i}]", entry, target.parent)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
 # The fit
 # ---------------------------------------------------------------------------------------------
 
@@ -1040,6 +1272,10 @@ class FitResult:
         Each start: ``x0``, ``cost``, ``success``, ``nfev``, ``message``.
     nfev : int
         Model evaluations of all starts.
+    initial_loss_factor : float
+        The loss factor of start 0 (and the held one when it was not fitted).
+    damp_tension : bool
+        As given to :func:`fit` (how the model FRFs and damping were computed).
     """
 
     robot: Robot
@@ -1055,6 +1291,35 @@ class FitResult:
     cost: float
     starts: list[dict[str, Any]] = field(repr=False)
     nfev: int = 0
+    initial_loss_factor: float = 0.01
+    damp_tension: bool = True
+
+    def residual_table(self) -> list[dict[str, Any]]:
+        """The weighted residuals grouped by measurement and quantity.
+
+        Returns
+        -------
+        list of dict
+            In the order of the residuals: ``measurement`` (its index in the measurements
+            given to :func:`fit`), ``quantity`` (``frequency``, ``damping_ratio``,
+            ``log_magnitude``, ``phase`` or ``displacement``), ``n`` (how many), ``rms`` and
+            ``max`` (largest absolute value) of the residuals (model − measured, over sigma).
+        """
+        groups: dict[tuple[int, str], list[float]] = {}
+        for name, r in zip(self.residual_names, self.residuals, strict=True):
+            head, _, quantity = name.partition("].")
+            index = int(head.rpartition("[")[2])
+            groups.setdefault((index, quantity.split("[")[0]), []).append(float(r))
+        return [
+            {
+                "measurement": index,
+                "quantity": quantity,
+                "n": len(values),
+                "rms": float(np.sqrt(np.mean(np.square(values)))),
+                "max": float(np.max(np.abs(values))),
+            }
+            for (index, quantity), values in groups.items()
+        ]
 
     def summary(self) -> str:
         """The estimates with their standard errors, one per line."""
@@ -1159,18 +1424,12 @@ class _Model:
             st = inverse_statics(robot, pose)
             md = natural_frequencies(robot, st, fmax=fmax, rtol=1e-8)
             fm = np.asarray(md.frequencies)
-            share = np.asarray(md.platform_share)
-            # weigh the candidates by their platform share: a measured mode moves the platform
-            dist = np.abs(np.log(fm[None, :] / measured[:, None]))
-            cost = dist + 0.1 * (1 - share[None, :])
-            from scipy.optimize import linear_sum_assignment
-
             if fm.size < len(idx):
                 raise ConvergenceError(
                     f"measurements: {len(idx)} modes at pose {pose.tolist()} but the model "
                     f"has {fm.size} below {fmax:.4g} Hz"
                 )
-            rows, cols = linear_sum_assignment(cost)
+            rows, cols = _platform_pairing(measured, fm, np.asarray(md.platform_share))
             for r_, c_ in zip(rows, cols, strict=True):
                 self.mode_numbers[idx[r_]] = int(c_) + 1
 
@@ -1240,6 +1499,26 @@ class _Model:
                 "at rest, or a failed solve)"
             )
         return r, names
+
+
+PLATFORM_WEIGHT = 0.1
+"""Weight of ``1 − platform share`` against ``|ln(f_model/f)|`` in the pairing of measured
+modes with model modes by :func:`fit` (a measured mode moves the platform)."""
+
+
+def _platform_pairing(
+    measured: FloatArray, model: FloatArray, share: FloatArray
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """One-to-one pairs (rows into measured, columns into model) of least total cost.
+
+    The cost of a pair is ``|ln(f_model/f)| + PLATFORM_WEIGHT (1 − platform share)``.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    dist = np.abs(np.log(model[None, :] / measured[:, None]))
+    cost = dist + PLATFORM_WEIGHT * (1 - share[None, :])
+    rows, cols = linear_sum_assignment(cost)
+    return np.asarray(rows, dtype=np.intp), np.asarray(cols, dtype=np.intp)
 
 
 class _ModeSubset:
@@ -1471,6 +1750,8 @@ def fit(
         cost=cost,
         starts=runs,
         nfev=nfev,
+        initial_loss_factor=eta0,
+        damp_tension=bool(damp_tension),
     )
 
 
@@ -1504,3 +1785,331 @@ def write_robot(
 
     write_whole(target, write, overwrite=overwrite)
     return target
+
+
+# ---------------------------------------------------------------------------------------------
+# The model against the measurements, before and after a fit
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class ModeComparison:
+    """A measured or identified mode against the model's, before and after the fit.
+
+    Attributes
+    ----------
+    measurement : int
+        Index into the measurements.
+    source : str
+        ``"modes"`` (a :class:`ModeMeasurement`) or ``"frf"`` (identified in an FRF by
+        :func:`identify_modes`).
+    pose : numpy.ndarray, shape (6,)
+        [m, rad].
+    frequency, damping_ratio : float
+        Measured (or identified) natural frequency [Hz] and damping ratio (NaN if none).
+    mode_before, mode_after : int
+        The paired model mode (1-based, in the plain list of DSM modes); 0 when unpaired.
+    frequency_before, frequency_after : float
+        Its natural frequency [Hz] for the base and the fitted robot (NaN when unpaired).
+    damping_before, damping_after : float
+        Its damping ratio (:func:`modal_damping`) at the initial and the fitted loss factor.
+    mac : float
+        MAC of the measured shape with the fitted model's platform shape (NaN without a
+        measured shape over at least two DOFs).
+    """
+
+    measurement: int
+    source: str
+    pose: FloatArray
+    frequency: float
+    damping_ratio: float
+    mode_before: int
+    mode_after: int
+    frequency_before: float
+    frequency_after: float
+    damping_before: float
+    damping_after: float
+    mac: float
+
+
+FRF_PAIRING_RTOL = 0.2
+"""Largest ``|ln(f_model/f)|`` of a mode identified in an FRF and its model mode in
+:func:`compare`."""
+
+
+@dataclass(frozen=True, eq=False)
+class FrfComparison:
+    """A measured FRF with the model's, before and after the fit.
+
+    Attributes
+    ----------
+    measurement : int
+        Index into the measurements.
+    pose : numpy.ndarray, shape (6,)
+    measured : MeasuredFrf
+    before, after : numpy.ndarray of complex, shape (n,)
+        The model's receptance at the measured frequencies [m/N or rad/(N m), ...] for the
+        base robot with the initial loss factor, and for the fitted robot and loss factor.
+    """
+
+    measurement: int
+    pose: FloatArray
+    measured: MeasuredFrf
+    before: ComplexArray
+    after: ComplexArray
+
+
+@dataclass(frozen=True, eq=False)
+class PoseErrorComparison:
+    """A measured displacement under a load with the model's, before and after the fit.
+
+    Attributes
+    ----------
+    measurement : int
+    pose : numpy.ndarray, shape (6,)
+    load : float or numpy.ndarray
+        [kg] or [N, N m].
+    measured, before, after : numpy.ndarray, shape (dof,)
+        Displacements [m, rad].
+    """
+
+    measurement: int
+    pose: FloatArray
+    load: float | FloatArray
+    measured: FloatArray
+    before: FloatArray
+    after: FloatArray
+
+
+@dataclass(frozen=True, eq=False)
+class Comparison:
+    """The model against the measurements before and after a fit (:func:`compare`).
+
+    Attributes
+    ----------
+    modes : list of ModeComparison
+        The measured modes, then the modes identified in each FRF.
+    frfs : list of FrfComparison
+    pose_errors : list of PoseErrorComparison
+    loss_factor_before, loss_factor_after : float
+    """
+
+    modes: list[ModeComparison]
+    frfs: list[FrfComparison]
+    pose_errors: list[PoseErrorComparison]
+    loss_factor_before: float
+    loss_factor_after: float
+
+
+def _fitted_model(robot: Robot, result: FitResult, meas: Sequence[Measurement]) -> _Model:
+    keys = [n.split("[")[0] for n in result.names]
+    return _Model(
+        robot,
+        meas,
+        any("[" in n for n in result.names),
+        "axial_stiffness" in keys,
+        "loss_factor" in keys,
+        "linear_density" in keys,
+        result.initial_loss_factor,
+        result.damp_tension,
+        1e-8,
+    )
+
+
+def _paired_model_modes(
+    model: _Model, x: FloatArray
+) -> tuple[Robot, float, list[int | None], dict[int, tuple[Any, StaticsResult]]]:
+    """The robot at x, its loss factor, the mode numbers of the ModeMeasurements, modes per pose."""
+    from .dynamics import natural_frequencies
+
+    model.mode_numbers = [
+        m.mode_number if isinstance(m, ModeMeasurement) else None for m in model.meas
+    ]
+    model.pair(x)
+    robot = model.robot(x)
+    _, eta, _ = model.split(x)
+    per_pose: dict[int, tuple[Any, StaticsResult]] = {}
+    for p, pose in enumerate(model.poses):
+        need = [int(n) for i, n in enumerate(model.mode_numbers) if model.pose_of[i] == p and n]
+        fmax = [
+            float(m.frf.frequencies[-1]) * 1.2
+            for i, m in enumerate(model.meas)
+            if model.pose_of[i] == p and isinstance(m, FrfMeasurement)
+        ]
+        if not need and not fmax:
+            continue
+        st = inverse_statics(robot, pose)
+        md = natural_frequencies(robot, st, n_modes=max(need), rtol=1e-8) if need else None
+        if fmax:
+            band = natural_frequencies(robot, st, fmax=max(fmax), rtol=1e-8)
+            if md is None or band.frequencies.size > md.frequencies.size:
+                md = band
+        per_pose[p] = (md, st)
+    return robot, eta, list(model.mode_numbers), per_pose
+
+
+def _mode_values(
+    robot: Robot, eta: float, damp_tension: bool, modes: Any, st: StaticsResult, number: int
+) -> tuple[float, float, FloatArray]:
+    """Frequency [Hz], damping ratio and platform shape of mode ``number`` (1-based)."""
+    if not number or number > np.asarray(modes.frequencies).size:
+        return math.nan, math.nan, np.zeros(robot.dof)
+    sub = _ModeSubset(modes, np.array([number - 1]))
+    zeta = modal_damping(robot, st, sub, eta, damp_tension=damp_tension)[0]
+    return float(sub.frequencies[0]), float(zeta), np.asarray(sub.mode_shapes[0], dtype=float)
+
+
+def compare(
+    robot: Robot,
+    result: FitResult,
+    measurements: Sequence[Measurement],
+    *,
+    prominence: float = 0.2,
+) -> Comparison:
+    """The base and the fitted model against the measurements of a fit.
+
+    For each :class:`ModeMeasurement`: the model mode paired with it (its ``mode_number``, or
+    paired as in :func:`fit`, at the base and at the fitted parameters), its frequency and
+    damping ratio, and the MAC of a measured shape. For each :class:`FrfMeasurement`: the
+    model's receptance at the measured frequencies, before and after, and the modes
+    :func:`identify_modes` finds in the measured FRF paired (:func:`pair_modes`) with the model
+    modes of its band. For each :class:`PoseErrorMeasurement`: the model's displacements.
+
+    Parameters
+    ----------
+    robot : Robot
+        The base robot given to :func:`fit`.
+    result : FitResult
+        What :func:`fit` returned for ``measurements``.
+    measurements : sequence of ModeMeasurement, FrfMeasurement, PoseErrorMeasurement
+        Those given to :func:`fit`.
+    prominence : float, optional
+        Least peak prominence [decades] of the identification in the measured FRFs.
+
+    Returns
+    -------
+    Comparison
+
+    Raises
+    ------
+    InvalidInputError
+        ``result`` is not a FitResult, or its parameters are not those of a fit of this robot.
+    """
+    from .dynamics import frequency_response
+
+    if not isinstance(result, FitResult):
+        raise _invalid("result", f"expected a FitResult, got {_shown(result)}")
+    meas = list(measurements)
+    model = _fitted_model(robot, result, meas)
+    if model.names != result.names:
+        raise _invalid(
+            "result", f"its parameters {result.names} are not those of this robot {model.names}"
+        )
+    x_after = np.log(np.asarray(result.factors, dtype=float))
+    x_before = np.array(
+        [math.log(result.initial_loss_factor) if n == "loss_factor" else 0.0 for n in model.names]
+    )
+    states = {}
+    for label, x in (("before", x_before), ("after", x_after)):
+        states[label] = _paired_model_modes(model, x)
+    modes_out: list[ModeComparison] = []
+    frfs_out: list[FrfComparison] = []
+    pe_out: list[PoseErrorComparison] = []
+    for i, m in enumerate(meas):
+        p = model.pose_of[i]
+        pose = model.poses[p]
+        if isinstance(m, ModeMeasurement):
+            values = {}
+            for label, (rob, eta, numbers, per_pose) in states.items():
+                md, st = per_pose[p]
+                values[label] = (
+                    numbers[i] or 0,
+                    *_mode_values(rob, eta, result.damp_tension, md, st, numbers[i] or 0),
+                )
+            mac = math.nan
+            if m.shape is not None and m.dofs is not None and len(m.dofs) >= 2:
+                shape = np.asarray(m.shape, dtype=float).reshape(-1)
+                cols = [dof_index(robot.dof, d, "dofs") for d in m.dofs]
+                mac = _mac_vectors(shape, values["after"][3][cols])
+            modes_out.append(
+                ModeComparison(
+                    i,
+                    "modes",
+                    pose,
+                    float(m.frequency),
+                    math.nan if m.damping_ratio is None else float(m.damping_ratio),
+                    int(values["before"][0]),
+                    int(values["after"][0]),
+                    values["before"][1],
+                    values["after"][1],
+                    values["before"][2],
+                    values["after"][2],
+                    mac,
+                )
+            )
+        elif isinstance(m, FrfMeasurement):
+            h: dict[str, ComplexArray] = {}
+            j = dof_index(robot.dof, m.frf.output or "", "frf.output")
+            k = dof_index(robot.dof, m.frf.input or m.frf.output or "", "frf.input")
+            for label, (rob, eta, _, _) in states.items():
+                st = inverse_statics(rob, pose)
+                frf = frequency_response(
+                    rob, st, m.frf.frequencies, damping=eta, damp_tension=result.damp_tension
+                )
+                h[label] = np.asarray(frf.receptance[:, j, k])
+            frfs_out.append(FrfComparison(i, pose, m.frf, h["before"], h["after"]))
+            identified = identify_modes(m.frf, prominence=prominence)
+            picked: dict[str, list[ModePairing]] = {}
+            for label, (_, _, _, per_pose) in states.items():
+                md, _ = per_pose[p]
+                fm = np.asarray(md.frequencies)
+                fid = np.array([q.frequency for q in identified])
+                # as the fit pairs measured modes: by frequency, weighted to platform modes
+                ids_, picks = _platform_pairing(fid, fm, np.asarray(md.platform_share))
+                picked[label] = [
+                    ModePairing(int(a), int(b), float(fm[b] / fid[a] - 1), math.nan)
+                    for a, b in zip(ids_, picks, strict=True)
+                    if abs(math.log(fm[b] / fid[a])) <= FRF_PAIRING_RTOL
+                ]
+            for q, ident in enumerate(identified):
+                row: dict[str, tuple[int, float, float]] = {}
+                for label, (rob, eta, _, per_pose) in states.items():
+                    md, st = per_pose[p]
+                    pair = next((pp for pp in picked[label] if pp.identified == q), None)
+                    n = 0 if pair is None else pair.model + 1
+                    row[label] = (n, *_mode_values(rob, eta, result.damp_tension, md, st, n)[:2])
+                modes_out.append(
+                    ModeComparison(
+                        i,
+                        "frf",
+                        pose,
+                        ident.frequency,
+                        ident.damping_ratio,
+                        row["before"][0],
+                        row["after"][0],
+                        row["before"][1],
+                        row["after"][1],
+                        row["before"][2],
+                        row["after"][2],
+                        math.nan,
+                    )
+                )
+        else:
+            disp = {}
+            for label, (rob, _, _, _) in states.items():
+                pe = pose_error(rob, pose, [m.load])
+                disp[label] = np.concatenate([pe.position_error[0], pe.rotation_error[0]])[
+                    : robot.dof
+                ]
+            load = m.load if isinstance(m.load, (int, float)) else np.asarray(m.load, float)
+            measured = np.asarray(m.displacement, dtype=float).reshape(-1)[: robot.dof]
+            pe_out.append(
+                PoseErrorComparison(i, pose, load, measured, disp["before"], disp["after"])
+            )
+    return Comparison(
+        modes_out,
+        frfs_out,
+        pe_out,
+        float(result.initial_loss_factor),
+        float(states["after"][1]),
+    )
