@@ -616,3 +616,21 @@ def test_feasibility_slice_classes_and_errors(r8):
         plot_feasibility_slice(g, cat[:3], spr)
     with pytest.raises(InvalidInputError):
         plot_feasibility_slice(np.vstack([g, g[:1]]), np.r_[cat, True], np.r_[spr, True])
+
+
+def test_plot_measured_frf_draws_the_measurement_and_each_model():
+    f = np.linspace(1.0, 3.0, 21)
+    h = 1.0 / (4.0 * (1 + 0.02j) - f**2)
+    _, (ax_m, ax_p) = plt.subplots(2)
+    out = P.plot_measured_frf(
+        f, h, {"before": 2 * h, "after": h}, (ax_m, ax_p), output="z", input="z", modes=[2.0, 9.0]
+    )
+    assert out is ax_m and ax_m.get_yscale() == "log"
+    lines = ax_m.get_lines()
+    assert [ln.get_label() for ln in lines] == ["measured |H_zz|", "before", "after"]
+    np.testing.assert_allclose(lines[1].get_ydata(), 2 * np.abs(h))
+    assert ax_m.get_ylabel() == "|H_zz| [m/N]" and ax_p.get_xlabel() == "frequency [Hz]"
+    assert len(ax_m.collections[0].get_segments()) == 1  # 9 Hz lies outside the band
+    assert P.frf_unit("rx", "z") == "rad/N" and P.frf_unit("x", "rz") == "m/(N m)"
+    with pytest.raises(InvalidInputError, match="models"):
+        P.plot_measured_frf(f, h, {"short": h[:3]})

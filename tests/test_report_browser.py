@@ -95,3 +95,36 @@ def test_report_page_and_every_image_load_in_chromium(r8, tmp_path):
     shot = Path(os.environ.get("CDPR_REPORT_SCREENSHOT", tmp_path / "report.png"))
     run = chromium("--window-size=1400,3000", f"--screenshot={shot}", page.as_uri())
     assert shot.exists() and shot.stat().st_size > 20_000, run.stderr[-500:]
+
+
+def test_measurement_page_and_every_image_load_in_chromium(tmp_path):
+    """The comparison page of a fit of the example measurements: sent alone, every image loads."""
+    from cdpr_fast import Robot
+    from cdpr_fast import identification as I
+
+    example = Path(__file__).resolve().parents[1] / "examples" / "cogiro_measurements"
+    robot = Robot.example("cogiro")
+    meas = I.read_measurements(example / "measurements.toml")
+    res = I.fit(robot, meas, starts=1)
+    out = report.measurement_report(robot, res, meas, tmp_path / "rep", command="cdpr-fast fit")
+    assert out.name == report.MEASUREMENT_PAGE
+    alone = tmp_path / "mail"
+    alone.mkdir()
+    page = Path(shutil.copy(out, alone / out.name))
+    text = page.read_text(encoding="utf-8")
+    srcs = [html.unescape(n) for n in IMG.findall(text)]
+    assert len(srcs) == 1  # one measured FRF, one overlay
+    assert all(n.startswith("data:image/png;base64,") for n in srcs)
+    for key, _ in report.MEASUREMENT_SECTIONS:
+        assert f'id="{key}"' in text
+    probe = page.parent / "_probe.html"
+    probe.write_text(PROBE.format(page=page.name), encoding="utf-8")
+    dom = chromium("--virtual-time-budget=15000", "--dump-dom", probe.as_uri(), timeout=90)
+    probe.unlink()
+    result = re.search(r'<pre id="out">([^<]*)</pre>', dom.stdout)
+    assert result, f"chromium did not run the probe: {dom.stderr[-500:]}"
+    expected = f"loaded {len(srcs)} of {len(srcs)}; sections {text.count('<h2')}"
+    assert result.group(1) == expected, result.group(1)
+    shot = Path(os.environ.get("CDPR_MEASUREMENT_SCREENSHOT", tmp_path / "measurements.png"))
+    run = chromium("--window-size=1400,3000", f"--screenshot={shot}", page.as_uri())
+    assert shot.exists() and shot.stat().st_size > 20_000, run.stderr[-500:]

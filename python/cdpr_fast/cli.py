@@ -16,7 +16,8 @@ Sizes from the command line are limited, checked before anything is computed: at
 grid coordinates within ±:data:`~cdpr_fast.workspace.MAX_COORDINATE` (10⁶ m).
 
 Subcommands: ``statics``, ``stiffness``, ``modes``, ``frf``, ``workspace``, ``report``,
-``trajectory``, ``feasible`` (docs/feasible-workspace.md#command-line); where they take a
+``trajectory``, ``feasible`` (docs/feasible-workspace.md#command-line), ``fit``
+(docs/identification.md#command-line); where they take a
 robot file, the name of a bundled robot (``cogiro``, ``r8``, ...) works too. ``examples``
 lists the bundled robots; ``caspr`` imports a CASPR model into a robot file (docs/caspr.md).
 
@@ -906,6 +907,249 @@ def _opts_feasible(p: argparse.ArgumentParser) -> None:
     )
 
 
+# -- fit --------------------------------------------------------------------------------------
+
+FIT_PARAMETERS = {
+    "ea": "axial_stiffness",
+    "loss_factor": "loss_factor",
+    "density": "linear_density",
+}
+"""The names of ``cdpr-fast fit --parameters`` and the fitted quantities they stand for."""
+
+PARAMETER_UNITS = {"axial_stiffness": "N", "loss_factor": "-", "linear_density": "kg/m"}
+
+
+def _fit_measurements(paths: Sequence[str], pose: Pose) -> tuple[list[Any], list[str]]:
+    """The measurements of manifests (.toml) and FRF files (.csv, .nc at ``--pose``)."""
+    from .identification import FrfMeasurement, read_frf, read_measurements
+
+    meas: list[Any] = []
+    sources: list[str] = []
+    for path in paths:
+        suffix = Path(path).suffix.lower()
+        try:
+            if suffix == ".toml":
+                found = read_measurements(path)
+            elif suffix in (".csv", ".nc"):
+                frf = read_frf(path)
+                if frf.output is None:
+                    raise InvalidInputError.of(
+                        "output", "the file names no output (a '# output = z' line)"
+                    )
+                found = [FrfMeasurement(pose, frf)]
+            else:
+                raise InvalidInputError.of(
+                    "measurements", "expected a manifest (.toml) or an FRF file (.csv, .nc)"
+                )
+        except InvalidInputError as exc:
+            err = InvalidInputError(f"{path}: {exc}")
+            err.field, err.value = exc.field, exc.value
+            raise err from None
+        meas += found
+        sources += [Path(path).name] * len(found)
+    return meas, sources
+
+
+def _fit_parameters(text: str | None, meas: Sequence[Any]) -> tuple[str, ...]:
+    """``--parameters`` as fitted quantities; default EA, and η if damping was measured."""
+    from .identification import FrfMeasurement, ModeMeasurement
+
+    if text is None:
+        damped = any(
+            isinstance(m, FrfMeasurement)
+            or (isinstance(m, ModeMeasurement) and m.damping_ratio is not None)
+            for m in meas
+        )
+        return ("axial_stiffness", "loss_factor") if damped else ("axial_stiffness",)
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    if not names:
+        raise InvalidInputError.of(
+            "--parameters", f"expected a list such as ea,loss_factor, got {text!r}"
+        )
+    for n in names:
+        if n not in FIT_PARAMETERS:
+            raise InvalidInputError.of(
+                "--parameters", f"unknown parameter {n!r} (expected {', '.join(FIT_PARAMETERS)})"
+            )
+    return tuple(FIT_PARAMETERS[n] for n in names)
+
+
+def _measurement_text(m: Any, dof: int) -> tuple[str, str]:
+    """The kind of a measurement and what it is, for the residual table."""
+    from .identification import FrfMeasurement, ModeMeasurement
+
+    if isinstance(m, ModeMeasurement):
+        return "mode", f"{m.frequency:.5g} Hz"
+    if isinstance(m, FrfMeasurement):
+        f = m.frf.frequencies
+        return "frf", f"H_{m.frf.output}{m.frf.input or m.frf.output} {f[0]:.4g}–{f[-1]:.4g} Hz"
+    load = m.load
+    what = f"{float(load):g} kg" if np.ndim(load) == 0 else f"wrench {np.round(load, 4).tolist()}"
+    return "pose_error", what
+
+
+def _count(n: int, what: str) -> str:
+    return f"{n} {what}{'' if n == 1 else 's'}"
+
+
+def _cmd_fit(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    """Fit EA (common or per cable), the loss factor and ρ to measurements; write the robot."""
+    from .identification import fit, write_robot
+
+    t0 = time.perf_counter()
+    out: Path | None = args.out
+    if out is not None:
+        if out.suffix.lower() != ".toml":
+            raise InvalidInputError.of(
+                "--out", f"expected a robot file ending in .toml, got {out.name!r}"
+            )
+        if os.path.lexists(out) and not args.overwrite:
+            raise InvalidInputError.of("--out", f"{out} exists (pass --overwrite to replace it)")
+        if not out.parent.is_dir():
+            raise InvalidInputError.of("--out", f"directory {str(out.parent)!r} does not exist")
+    if args.report is not None and args.report.exists() and not args.report.is_dir():
+        raise InvalidInputError.of("--report", f"{args.report} exists and is not a directory")
+    meas, sources = _fit_measurements(args.measurements, pose)
+    params = _fit_parameters(args.parameters, meas)
+    if args.per_cable and "axial_stiffness" not in params:
+        raise InvalidInputError.of("--per-cable", "needs ea among --parameters")
+    axial = ("per_cable" if args.per_cable else "common") if "axial_stiffness" in params else None
+    res = fit(
+        robot,
+        meas,
+        axial_stiffness=axial,  # type: ignore[arg-type]
+        loss_factor="loss_factor" in params,
+        linear_density="linear_density" in params,
+        initial_loss_factor=args.loss_factor,
+        starts=args.starts,
+    )
+    seconds = time.perf_counter() - t0
+    rows = []
+    estimates = []
+    for name, value, se, factor in zip(
+        res.names, res.values, res.standard_errors, res.factors, strict=True
+    ):
+        key = name.split("[")[0]
+        base = value / factor if key != "loss_factor" else res.initial_loss_factor
+        rel = 100 * se / value if value else math.nan
+        rows.append(
+            [name, PARAMETER_UNITS[key], float(base), float(value), f"{se:.3g}", f"{rel:.2g}"]
+        )
+        estimates.append(
+            {
+                "name": name,
+                "unit": PARAMETER_UNITS[key],
+                "base": base,
+                "value": value,
+                "standard_error": se,
+                "factor": factor,
+            }
+        )
+    resid_rows = []
+    for r in sorted(res.residual_table(), key=lambda r: int(r["measurement"])):
+        kind, what = _measurement_text(meas[r["measurement"]], robot.dof)
+        resid_rows.append(
+            [
+                r["measurement"],
+                sources[r["measurement"]],
+                kind,
+                what,
+                r["quantity"],
+                r["n"],
+                r["rms"],
+                r["max"],
+            ]
+        )
+    counts = {
+        k: sum(_measurement_text(m, robot.dof)[0] == k for m in meas)
+        for k in ("mode", "frf", "pose_error")
+    }
+    d: dict[str, Any] = {
+        "robot": robot.name,
+        "measurements": len(meas),
+        "counts": counts,
+        "estimates": estimates,
+        "loss_factor": res.loss_factor,
+        "mode_numbers": list(res.mode_numbers),
+        "residuals": res.residual_table(),
+        "cost": res.cost,
+        "nfev": res.nfev,
+        "seconds": seconds,
+        "out": None,
+        "report": None,
+    }
+    lines = [
+        f"{robot.name}: fit of {len(meas)} measurements ({_count(counts['mode'], 'mode')}, "
+        f"{_count(counts['frf'], 'FRF')}, {_count(counts['pose_error'], 'pose error')}) in "
+        f"{seconds:.1f} s, {res.nfev} model "
+        f"evaluations over {len(res.starts)} starts",
+        _table(
+            ["parameter", "unit", "base", "estimate", "std. error", "std. error [%]"], rows, ".6g"
+        ),
+        "",
+        "residuals (model − measured) / sigma, per measurement",
+        _table(
+            ["#", "file", "kind", "measured", "quantity", "n", "rms [σ]", "max [σ]"],
+            resid_rows,
+            ".3g",
+        ),
+        f"cost ½Σr² = {res.cost:.6g} over {res.residuals.size} residuals",
+    ]
+    if out is not None:
+        d["out"] = str(write_robot(res, out, overwrite=bool(args.overwrite)))
+        lines.append(f"wrote {out}")
+    if args.report is not None:
+        from .report import measurement_report
+
+        page = measurement_report(
+            robot,
+            res,
+            meas,
+            args.report,
+            command=["cdpr-fast", *getattr(args, "argv", ["fit", args.robot])],
+        )
+        d["report"] = str(page)
+        lines.append(f"wrote {page}")
+    return d, "\n".join(lines)
+
+
+def _opts_fit(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "measurements",
+        nargs="+",
+        help="measurement manifests (.toml, docs/identification.md#measurement-files) or FRF "
+        "files (.csv, .nc: measured at --pose, labels in the file)",
+    )
+    p.add_argument(
+        "--parameters",
+        default=None,
+        metavar="LIST",
+        help="what to fit, comma-separated from ea, loss_factor, density (default: ea, and "
+        "loss_factor when damping ratios or FRFs were measured)",
+    )
+    p.add_argument(
+        "--per-cable", action="store_true", help="one EA per cable (default: one for all)"
+    )
+    p.add_argument(
+        "--loss-factor",
+        type=float,
+        default=0.01,
+        help="starting (or held) cable loss factor (0.01)",
+    )
+    p.add_argument("--starts", type=int, default=3, help="starts of the least squares (default 3)")
+    p.add_argument(
+        "--out", type=Path, default=None, metavar="FILE", help="write the fitted robot file (.toml)"
+    )
+    p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
+    p.add_argument(
+        "--report",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="write the measurement comparison page (measurements.html) into DIR",
+    )
+
+
 # -- the parser -------------------------------------------------------------------------------
 
 Command = Callable[[Robot, Pose, argparse.Namespace], tuple[dict[str, Any], str]]
@@ -919,6 +1163,7 @@ COMMANDS: dict[str, tuple[str, Command]] = {
     "report": ("write a self-contained HTML report with figures", _cmd_report),
     "trajectory": ("sag-compensated cable lengths along a path of poses (CSV)", _cmd_trajectory),
     "feasible": ("wrench feasibility, capacity margin and workspace boundary", _cmd_feasible),
+    "fit": ("fit the cables' EA, loss factor and density to measurements", _cmd_fit),
 }
 
 OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
@@ -930,6 +1175,7 @@ OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
     "report": _opts_report,
     "trajectory": _opts_trajectory,
     "feasible": _opts_feasible,
+    "fit": _opts_fit,
 }
 """Extra options of each subcommand (on top of ``robot``, ``--pose`` and ``--json``)."""
 

@@ -12,6 +12,7 @@ receptances in m/N (translations) or rad/(N m) (rotations).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Literal, cast
 
@@ -34,9 +35,11 @@ __all__ = [
     "QUANTITY_UNITS",
     "SAG_SCALE_FRACTION",
     "TENSION_LOG_RATIO",
+    "frf_unit",
     "plot_feasibility_slice",
     "plot_frequencies",
     "plot_frf",
+    "plot_measured_frf",
     "plot_mode",
     "plot_pose_error",
     "plot_robot",
@@ -651,6 +654,117 @@ def plot_frf(
         loc="lower center",
         bbox_to_anchor=(0.5, 1.01),
         ncol=min(len(handles), 6),
+        borderaxespad=0.0,
+        frameon=False,
+    )
+    return mag_ax
+
+
+def frf_unit(output: str | None, input: str | None) -> str:
+    """Unit of a receptance ``H = X_output / F_input``: m/N, rad/N, m/(N m) or rad/(N m)."""
+    num = "rad" if (output or "").lower().startswith("r") else "m"
+    den = "(N m)" if (input or output or "").lower().startswith("r") else "N"
+    return f"{num}/{den}"
+
+
+def plot_measured_frf(
+    frequencies: ArrayLike,
+    measured: ArrayLike,
+    models: Mapping[str, ArrayLike],
+    ax: Axes | Sequence[Axes] | None = None,
+    *,
+    output: str | None = None,
+    input: str | None = None,
+    modes: ArrayLike | None = None,
+) -> Axes:
+    """A measured receptance against model receptances: ``|H|`` on a log scale (and phase).
+
+    Parameters
+    ----------
+    frequencies : array_like, shape (n,)
+        [Hz].
+    measured : array_like of complex, shape (n,)
+        The measured receptance (:meth:`cdpr_fast.identification.MeasuredFrf.receptance`)
+        [m/N, rad/(N m), ...], drawn as black dots.
+    models : mapping of str to array_like of complex, shape (n,)
+        Model receptances at the same frequencies, by legend label (e.g. ``"model before
+        the fit"``, ``"model after the fit"``), drawn as lines.
+    ax : matplotlib.axes.Axes or (Axes, Axes), optional
+        The magnitude axes, or ``(magnitude, phase)``; new axes if None.
+    output, input : str, optional
+        The DOF labels of the FRF (``"x"`` ... ``"rz"``), for the axis label and unit.
+    modes : array_like, optional
+        Frequencies to mark with vertical dotted lines [Hz] (identified modes).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The magnitude axes: x frequency [Hz], y ``|H|`` in :func:`frf_unit` units.
+
+    Raises
+    ------
+    InvalidInputError
+        Arrays of different lengths, or ``ax`` neither one Axes nor two.
+    """
+    f = np.asarray(frequencies, dtype=float).reshape(-1)
+    h = np.asarray(measured, dtype=complex).reshape(-1)
+    if h.size != f.size:
+        raise _invalid("measured", f"expected {f.size} values (one per frequency), got {h.size}")
+    curves = {k: np.asarray(v, dtype=complex).reshape(-1) for k, v in models.items()}
+    for k, v in curves.items():
+        if v.size != f.size:
+            raise _invalid(f"models[{k!r}]", f"expected {f.size} values, got {v.size}")
+    phase_ax: Axes | None = None
+    if ax is None:
+        mag_ax = _new_axes()
+    elif hasattr(ax, "semilogy"):
+        mag_ax = cast("Axes", ax)
+    else:
+        pair = list(np.asarray(ax, dtype=object).reshape(-1))
+        if len(pair) != 2 or not all(hasattr(a, "semilogy") for a in pair):
+            raise _invalid("ax", f"expected one Axes or two (magnitude, phase), got {ax!r}")
+        mag_ax, phase_ax = pair[0], pair[1]
+    name = f"H_{output or ''}{input or output or ''}"
+    mag_ax.semilogy(f, np.abs(h), "o", ms=2.5, color="k", label=f"measured |{name}|", zorder=3)
+    styles = [("C0", "--"), ("C3", "-"), ("C2", "-."), ("C1", ":")]
+    for (label, v), (color, ls) in zip(curves.items(), itertools.cycle(styles), strict=False):
+        mag_ax.semilogy(f, np.abs(v), color=color, ls=ls, lw=1.3, label=label)
+        if phase_ax is not None:
+            phase_ax.plot(f, np.angle(v), color=color, ls=ls, lw=1.3)
+    if phase_ax is not None:
+        phase_ax.plot(f, np.angle(h), "o", ms=2.5, color="k", zorder=3)
+    if modes is not None:
+        fm = np.asarray(modes, dtype=float).reshape(-1)
+        fm = fm[(fm >= f.min()) & (fm <= f.max())]
+        for axis in (mag_ax, phase_ax):
+            if axis is not None and fm.size:
+                axis.vlines(
+                    fm,
+                    0.0,
+                    1.0,
+                    colors="0.5",
+                    linestyles=":",
+                    lw=0.8,
+                    transform=axis.get_xaxis_transform(),
+                )
+    mag_ax.set_ylabel(f"|{name}| [{frf_unit(output, input)}]")
+    mag_ax.set_xlim(float(f.min()), float(f.max()))
+    mag_ax.grid(True, which="both", alpha=0.25)
+    if phase_ax is None:
+        mag_ax.set_xlabel("frequency [Hz]")
+    else:
+        mag_ax.tick_params(labelbottom=False)
+        phase_ax.set_xlim(float(f.min()), float(f.max()))
+        phase_ax.set_ylim(-np.pi - 0.25, np.pi + 0.25)
+        phase_ax.set_yticks([-np.pi, 0.0, np.pi], ["−π", "0", "π"])
+        phase_ax.set_xlabel("frequency [Hz]")
+        phase_ax.set_ylabel(f"phase of {name} [rad]")
+        phase_ax.grid(True, alpha=0.25)
+    mag_ax.legend(
+        fontsize=8,
+        loc="lower center",
+        bbox_to_anchor=(0.5, 1.01),
+        ncol=3,
         borderaxespad=0.0,
         frameon=False,
     )

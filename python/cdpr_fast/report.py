@@ -36,7 +36,7 @@ import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, BinaryIO
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -78,10 +78,13 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MANIFEST",
+    "MEASUREMENT_PAGE",
+    "MEASUREMENT_SECTIONS",
     "OLDER_REPORT_FILES",
     "PAGE",
     "REPORT_FILES",
     "SAG_FRACTION",
+    "measurement_report",
     "report_files",
     "write_report",
 ]
@@ -1422,3 +1425,287 @@ def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
         "platform share above one half (the completeness bound), so no platform frequency.</p>"
         + f'<div class="figs">{"".join(figs)}</div>'
     )
+
+
+# -- the measurement comparison -----------------------------------------------------------------
+
+MEASUREMENT_PAGE = "measurements.html"
+"""The page of :func:`measurement_report`: the model against measurements, before and after a
+fit, figures embedded."""
+
+MEASUREMENT_SECTIONS = (
+    ("fit-input", "Input"),
+    ("fit-parameters", "Fitted parameters"),
+    ("fit-modes", "Modes"),
+    ("fit-frf", "FRFs"),
+    ("fit-pose-errors", "Pose errors"),
+    ("fit-residuals", "Residuals"),
+)
+"""The sections of :data:`MEASUREMENT_PAGE` (``id``, title)."""
+
+_UNITS = {"axial_stiffness": "N", "loss_factor": "-", "linear_density": "kg/m"}
+
+
+def _pose_text(pose: ArrayLike) -> str:
+    return str(np.round(np.asarray(pose, dtype=float), 4).tolist())
+
+
+def measurement_report(
+    robot: Robot,
+    result: Any,
+    measurements: Sequence[Any],
+    out_dir: str | Path,
+    *,
+    command: str | Sequence[str] | None = None,
+) -> Path:
+    """Write the measurement comparison page of a fit: ``measurements.html`` in ``out_dir``.
+
+    Sections: the fitted parameters with their standard errors against the base robot's; the
+    measured modes and the modes identified in each measured FRF against the paired model
+    modes before and after the fit (frequency, damping ratio, MAC where a shape was measured);
+    each measured FRF overlaid on the model's before and after the fit (``|H|`` on a log scale,
+    and the phase); the measured pose errors against the model's; the residuals of the fit per
+    measurement. The numbers come from :func:`cdpr_fast.identification.compare`. The page is
+    one file, its figures embedded as PNG ``data:`` URIs, written whole or not at all (other
+    files in ``out_dir``, a :func:`write_report` among them, are left alone).
+
+    Parameters
+    ----------
+    robot : Robot
+        The base robot given to :func:`cdpr_fast.identification.fit`.
+    result : FitResult
+        What the fit returned.
+    measurements : sequence of ModeMeasurement, FrfMeasurement, PoseErrorMeasurement
+        The measurements of the fit.
+    out_dir : str or path
+        Directory to write into (created if needed).
+    command : str or sequence of str, optional
+        The command that produced the fit, echoed on the page.
+
+    Returns
+    -------
+    pathlib.Path
+        The written page.
+
+    Raises
+    ------
+    InvalidInputError
+        Bad ``out_dir``, ``command`` or ``result``.
+    """
+    from .files import write_whole
+    from .identification import FitResult, compare
+    from .plotting import frf_unit, plot_measured_frf
+
+    if not isinstance(robot, Robot):
+        raise _invalid("robot", f"expected a Robot, got {type(robot).__name__}")
+    if not isinstance(result, FitResult):
+        raise _invalid("result", f"expected a FitResult, got {type(result).__name__}")
+    out = _out_dir(out_dir)
+    call = _check_command(command) or (
+        f"measurement_report(<Robot {robot.name!r}>, <FitResult>, <{len(measurements)} "
+        f"measurements>, {_literal(out_dir)})"
+    )
+    with collect_warnings() as caught:
+        comp = compare(robot, result, measurements)
+    page = _Page(out)
+    # -- parameters
+    rows = []
+    for name, value, se, factor in zip(
+        result.names, result.values, result.standard_errors, result.factors, strict=True
+    ):
+        key = name.split("[")[0]
+        base = result.initial_loss_factor if key == "loss_factor" else value / factor
+        rows.append(
+            [
+                name,
+                _UNITS[key],
+                float(base),
+                float(value),
+                float(se),
+                _num(100 * se / value if value else float("nan"), ".2g"),
+                _num(factor if key != "loss_factor" else value / base, ".5g"),
+            ]
+        )
+    params_html = (
+        '<h2 id="fit-parameters">Fitted parameters</h2>'
+        + _table(
+            [
+                "parameter",
+                "unit",
+                "base",
+                "estimate",
+                "standard error",
+                "std. error [%]",
+                "estimate / base",
+            ],
+            rows,
+            ".6g",
+        )
+        + f"<p>Base: the robot file's value (the loss factor: the fit's start). Standard "
+        f"errors from the Jacobian of the weighted residuals at the solution, scaled by the "
+        f"residual variance (docs/identification.md#standard-errors). Cost ½Σr² = "
+        f"{result.cost:.5g} over {result.residuals.size} residuals, {result.nfev} model "
+        f"evaluations over {len(result.starts)} starts.</p>"
+    )
+    # -- modes
+    mode_rows = []
+    for m in comp.modes:
+        mode_rows.append(
+            [
+                f"{m.measurement} ({'measured' if m.source == 'modes' else 'identified in FRF'})",
+                _pose_text(m.pose[:3]),
+                float(m.frequency),
+                str(m.mode_before or "–"),
+                float(m.frequency_before),
+                str(m.mode_after or "–"),
+                float(m.frequency_after),
+                _num(100 * (m.frequency_after / m.frequency - 1), "+.2f"),
+                _num(m.damping_ratio, ".4g"),
+                _num(m.damping_before, ".4g"),
+                _num(m.damping_after, ".4g"),
+                _num(m.mac, ".3f"),
+            ]
+        )
+    modes_html = '<h2 id="fit-modes">Modes: measured and identified vs model</h2>' + (
+        _table(
+            [
+                "measurement",
+                "position [m]",
+                "f measured [Hz]",
+                "DSM # before",
+                "f before [Hz]",
+                "DSM # after",
+                "f after [Hz]",
+                "f after vs measured [%]",
+                "ζ measured [-]",
+                "ζ before [-]",
+                "ζ after [-]",
+                "MAC",
+            ],
+            mode_rows,
+            ".5g",
+        )
+        + "<p>DSM #: the paired model mode's number in the plain list of DSM modes at that pose "
+        "(cable modes included); before: the base robot at the starting loss factor "
+        f"{comp.loss_factor_before:g}; after: the fitted robot at the loss factor "
+        f"{comp.loss_factor_after:.4g}. Modes identified in a measured FRF by peak picking and "
+        "a local modal fit (docs/identification.md#modal-identification). ζ: equivalent "
+        "viscous damping ratio. MAC: of the measured shape with the fitted model's platform "
+        "shape (– without a measured shape over two DOFs or more).</p>"
+        if mode_rows
+        else "<p>No modes were measured or identified.</p>"
+    )
+    # -- FRFs
+    figs = []
+    for c in comp.frfs:
+        fr = c.measured
+        fig = _new_figure(10.0, 5.2)
+        grid = fig.add_gridspec(2, 1, height_ratios=(2.3, 1.0))
+        ax_mag = fig.add_subplot(grid[0])
+        identified = [m.frequency for m in comp.modes if m.measurement == c.measurement]
+        plot_measured_frf(
+            fr.frequencies,
+            fr.receptance(),
+            {
+                f"model before the fit (η {comp.loss_factor_before:g})": c.before,
+                f"model after the fit (η {comp.loss_factor_after:.3g})": c.after,
+            },
+            (ax_mag, fig.add_subplot(grid[1], sharex=ax_mag)),
+            output=fr.output,
+            input=fr.input,
+            modes=identified,
+        )
+        unit = frf_unit(fr.output, fr.input)
+        name = f"H_{fr.output}{fr.input or fr.output}"
+        figs.append(
+            page.figure(
+                fig,
+                f"frf_{c.measurement}",
+                f"Measurement {c.measurement}: receptance |{name}| [{unit}] (log scale) and its "
+                f"phase [rad] against the frequency [Hz] at position {_pose_text(c.pose[:3])} m; "
+                "dots: measured (as a receptance); dashed: the model before the fit; solid: "
+                "after; dotted vertical lines: the modes identified in the measurement.",
+                wide=True,
+            )
+        )
+    frf_html = '<h2 id="fit-frf">FRFs: measured vs model</h2>' + (
+        f'<div class="figs">{"".join(figs)}</div>' if figs else "<p>No FRF was measured.</p>"
+    )
+    # -- pose errors
+    pe_rows = []
+    labels = ("x", "y", "z", "rx", "ry", "rz")
+    for pe in comp.pose_errors:
+        load = f"{pe.load:g} kg" if np.ndim(pe.load) == 0 else _pose_text(pe.load)
+        for k in range(pe.measured.size):
+            unit_scale = 1e3
+            pe_rows.append(
+                [
+                    f"{pe.measurement}: {labels[k]}",
+                    load,
+                    float(unit_scale * pe.measured[k]),
+                    float(unit_scale * pe.before[k]),
+                    float(unit_scale * pe.after[k]),
+                ]
+            )
+    pe_html = '<h2 id="fit-pose-errors">Pose errors under loads</h2>' + (
+        _table(
+            [
+                "measurement: component",
+                "load",
+                "measured [mm | mrad]",
+                "before [mm | mrad]",
+                "after [mm | mrad]",
+            ],
+            pe_rows,
+            ".4g",
+        )
+        + "<p>The platform's displacement under the load, the cable lengths held "
+        "(docs/statics.md#pose-error): translations in mm, rotations in mrad.</p>"
+        if pe_rows
+        else "<p>No pose error was measured.</p>"
+    )
+    # -- residuals
+    res_rows = [
+        [str(r["measurement"]), r["quantity"], str(r["n"]), float(r["rms"]), float(r["max"])]
+        for r in sorted(result.residual_table(), key=lambda r: int(r["measurement"]))
+    ]
+    res_html = (
+        '<h2 id="fit-residuals">Residuals</h2>'
+        + _table(["measurement", "quantity", "n", "rms [σ]", "largest |r| [σ]"], res_rows, ".3g")
+        + "<p>Weighted residuals at the solution: (model − measured)/σ for frequencies and "
+        "damping ratios (relative), ln H (magnitude and phase) of FRFs, displacement "
+        "components. Of order 1 when the model fits the measurements to their noise.</p>"
+    )
+    notes = []
+    for w in caught:
+        text = str(w).strip().splitlines()[0] if str(w).strip() else ""
+        if text and text not in notes:
+            notes.append(text)
+    warn_html = "".join(f'<p class="note">{_e(n)}</p>' for n in notes)
+    head = (
+        f"<h1>{_e(robot.name)}: the model against measurements</h1>"
+        + "<nav>On this page: "
+        + "".join(f'<a href="#{k}">{_e(t)}</a>' for k, t in MEASUREMENT_SECTIONS)
+        + "</nav>"
+        + '<h2 id="fit-input">Input</h2>'
+        + f"<p>Command:</p><pre><code>{_e(call)}</code></pre>"
+        + f"<p>{len(measurements)} measurements; fitted: {_e(', '.join(result.names))}.</p>"
+        + warn_html
+    )
+    text = (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">'
+        f"<title>{_e(robot.name)}: model vs measurements</title><style>{CSS}</style></head>"
+        f"<body>{head}{params_html}{modes_html}{frf_html}{pe_html}{res_html}"
+        f"<footer>Written by cdpr_fast {_e(__version__)} on "
+        f"{_e(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))}.</footer></body></html>\n"
+    )
+    out.mkdir(parents=True, exist_ok=True)
+    target = out / MEASUREMENT_PAGE
+    payload = text.encode("utf-8")
+
+    def write(fh: BinaryIO) -> None:
+        fh.write(payload)
+
+    write_whole(target, write)
+    return target
