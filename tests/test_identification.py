@@ -9,7 +9,9 @@ Synthetic measurements are the model's predictions at known parameters with seed
 from __future__ import annotations
 
 import math
+import re
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -291,6 +293,82 @@ def test_fit_to_an_frf(cogiro):
     assert abs(res.loss_factor / ETA_TRUE - 1) < 0.01
 
 
+PER_CABLE_FACTORS = np.array([1.3, 1.1, 0.9, 1.2, 1.0, 1.25, 0.95, 1.15])
+"""The "real" CoGiRo's EA factor of each cable c1..c8."""
+
+
+def test_fit_recovers_per_cable_ea_from_modes_at_six_poses(cogiro):
+    """One EA per cable from 32 platform modes at 6 poses (0.1 % noise): each within 3 %.
+
+    Off-centre poses load the cables unequally, so each cable's EA moves the modes of each
+    pose differently and the 8 factors are identifiable. Measured: errors up to 1.4 %,
+    standard errors 0.4–1.1 %; 3 % is about 2 x the largest error and 3 x its SE.
+    """
+    truth = cogiro.with_cables(
+        [
+            c.replace(axial_stiffness=c.axial_stiffness * k)
+            for c, k in zip(cogiro.cables, PER_CABLE_FACTORS, strict=True)
+        ]
+    )
+    home = np.r_[cogiro.home_pose.position, 0.0, 0.0, 0.0]
+    steps = ([0, 0, 0], [1, 0, 0], [0, 1, 0], [-1, -0.5, 0.5], [1, -1, 0], [-1, 1, -0.5])
+    rng = np.random.default_rng(0)
+    meas = []
+    for s in steps:
+        p = home + np.r_[s, 0.0, 0.0, 0.0]
+        md = D.natural_frequencies(truth, S.inverse_statics(truth, p), platform_modes=6)
+        meas += [
+            I.ModeMeasurement(
+                p,
+                f * (1 + 1e-3 * rng.standard_normal()),
+                mode_number=int(n),
+                sigma_frequency=1e-3,
+            )
+            for f, n in zip(md.frequencies, md.mode_numbers, strict=True)
+        ]
+    assert len(meas) >= 30
+    res = I.fit(cogiro, meas, axial_stiffness="per_cable", loss_factor=False, starts=1)
+    assert res.names == tuple(f"axial_stiffness[{c}]" for c in cogiro.cable_names)
+    np.testing.assert_allclose(res.factors, PER_CABLE_FACTORS, rtol=0.03)
+    np.testing.assert_allclose(res.robot.axial_stiffness, res.values, rtol=1e-12)
+    se = res.standard_errors / res.values
+    assert np.all((se > 1e-4) & (se < 0.03)), se
+
+
+def test_fit_recovers_linear_density_with_ea_from_cable_and_platform_modes(cogiro):
+    """ρ × 1.2 and EA × 1.1 from the 4 lowest (cable) and 3 platform modes at 3 poses.
+
+    The cable modes fix ρ (their frequencies go as √(T/ρ) with T set by the weight), the
+    platform modes then EA. 0.2 % noise; measured errors 0.18 % (EA) and 0.09 % (ρ), standard
+    errors 0.09 % and 0.06 %: 1 % is 5 x the larger error.
+    """
+    truth = cogiro.with_cable_properties(
+        axial_stiffness=cogiro.axial_stiffness[0] * 1.1,
+        linear_density=cogiro.linear_density[0] * 1.2,
+    )
+    rng = np.random.default_rng(1)
+    meas = []
+    for p in (_poses(cogiro)[0], _poses(cogiro)[1], _poses(cogiro)[3]):
+        st = S.inverse_statics(truth, p)
+        plat = D.natural_frequencies(truth, st, platform_modes=3)
+        low = D.natural_frequencies(truth, st, n_modes=4)
+        rows = [
+            *zip(plat.frequencies, plat.mode_numbers, strict=True),
+            *zip(low.frequencies, range(1, 5), strict=True),
+        ]
+        meas += [
+            I.ModeMeasurement(
+                p, f * (1 + 2e-3 * rng.standard_normal()), mode_number=int(n), sigma_frequency=2e-3
+            )
+            for f, n in rows
+        ]
+    res = I.fit(cogiro, meas, loss_factor=False, linear_density=True, starts=1)
+    assert res.names == ("axial_stiffness", "linear_density")
+    np.testing.assert_allclose(res.factors, [1.1, 1.2], rtol=0.01)
+    np.testing.assert_allclose(res.robot.linear_density, res.values[1], rtol=1e-12)
+    assert np.all(res.standard_errors / res.values < 0.01)
+
+
 def test_write_robot_reads_back_as_the_fitted_robot(cogiro, truth_modes, tmp_path):
     res = I.fit(cogiro, _measurements(truth_modes[:3], seed=1, numbered=True), starts=1)
     path = I.write_robot(res, tmp_path / "fitted.toml")
@@ -315,3 +393,93 @@ def test_fit_refuses_bad_arguments(cogiro, truth_modes):
         warnings.simplefilter("error")
         with pytest.raises(InvalidInputError, match="frequency"):
             I.ModeMeasurement(cogiro.home_pose, -1.0)
+
+
+# -- the measurement manifest --------------------------------------------------------------
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cogiro_measurements"
+
+
+def test_read_measurements_of_the_example_manifest():
+    meas = I.read_measurements(EXAMPLE / "measurements.toml")
+    kinds = [type(m).__name__ for m in meas]
+    assert kinds == ["ModeMeasurement"] * 6 + ["FrfMeasurement", "PoseErrorMeasurement"]
+    first = meas[0]
+    assert isinstance(first, I.ModeMeasurement)
+    assert first.damping_ratio is not None and first.sigma_frequency == 0.002
+    frf = meas[6]
+    assert isinstance(frf, I.FrfMeasurement)
+    assert (frf.frf.output, frf.frf.input, frf.sigma) == ("z", "z", 0.01)
+    assert frf.frf.frequencies.size == 80
+    np.testing.assert_array_equal(frf.frf.values, I.read_frf(EXAMPLE / "h_zz.csv").values)
+
+
+@pytest.mark.parametrize(
+    ("text", "field", "needle"),
+    [
+        ('[[measurement]]\nkind = "mode"\npose = [0, 0, 2]', "measurement[0].kind", "modes"),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 0, 2]\nfrequencies = [5.0]\nfreq = 1',
+            "measurement[0].freq",
+            "unknown key",
+        ),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 0, 2]',
+            "measurement[0].frequencies",
+            "required",
+        ),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 0, 2]\nfrequencies = [5.0, -1.0]',
+            "measurement[0].frequencies[1]",
+            "-1.0",
+        ),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 2]\nfrequencies = [5.0]',
+            "measurement[0].pose",
+            "3 or 6",
+        ),
+        (
+            '[[measurement]]\nkind = "modes"\npose = [0, 0, 2]\nfrequencies = [5.0]\n'
+            "damping_ratios = [0.01, 0.02]",
+            "measurement[0].damping_ratios",
+            "expected 1 number, got 2",
+        ),
+        (
+            '[[measurement]]\nkind = "frf"\npose = [0, 0, 2]\nfile = "none.csv"\noutput = "z"',
+            "measurement[0].file",
+            "no such file",
+        ),
+        (
+            '[[measurement]]\nkind = "frf"\npose = [0, 0, 2]\nfile = "h.csv"\noutput = "q"',
+            "measurement[0].output",
+            "x, y, z",
+        ),
+        (
+            '[[measurement]]\nkind = "pose_error"\npose = [0, 0, 2]\nload = "heavy"\n'
+            "displacement = [0, 0, 0]",
+            "measurement[0].load",
+            "heavy",
+        ),
+        ("[robot]\nname = 1", "robot", "unknown key"),
+        ("", "measurement", "at least one"),
+        ("[[measurement]\n", "path", "TOML"),
+    ],
+)
+def test_read_measurements_names_the_bad_field(tmp_path, text, field, needle):
+    path = tmp_path / "m.toml"
+    path.write_text(text + "\n")
+    with pytest.raises(InvalidInputError, match=re.escape(needle)) as info:
+        I.read_measurements(path)
+    assert info.value.field == field
+
+
+def test_read_measurements_frf_band(tmp_path):
+    _sample_frf().to_csv(tmp_path / "h.csv")
+    (tmp_path / "m.toml").write_text(
+        '[[measurement]]\nkind = "frf"\npose = [0, 0, 2, 0, 0, 0]\nfile = "h.csv"\n'
+        'output = "z"\nfmin = 1.5\nfmax = 2.5\nsigma = 0.02\n'
+    )
+    (m,) = I.read_measurements(tmp_path / "m.toml")
+    assert isinstance(m, I.FrfMeasurement)
+    np.testing.assert_allclose(m.frf.frequencies, [1.6, 1.8, 2.0, 2.2, 2.4])
+    assert (m.frf.input, m.sigma) == ("z", 0.02)
