@@ -1,14 +1,21 @@
 """Design studies (cdpr_fast.design): a design sweep equals the per-design sweeps run directly,
-Dask equals local, and a Pareto set is non-dominated and holds the extremes of a sweep."""
+Dask equals local, and a Pareto set is non-dominated and holds the extremes of a sweep; study
+files are read as written, round-trip, and every bad entry is an error naming it; a study equals
+the sweep run directly; constraints take designs out of the Pareto set."""
 
 from __future__ import annotations
 
+import copy
+import math
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
+import tomli_w
 from cdpr_fast import Robot
 from cdpr_fast import design as De
+from cdpr_fast import feasible as F
 from cdpr_fast import workspace as W
 from cdpr_fast.errors import InvalidInputError
 
@@ -33,7 +40,8 @@ def local(cogiro, poses):
 
 def test_design_sweep_equals_direct_sweeps(cogiro, poses, local):
     designs, ds = local
-    assert ds.sizes == {"design": 6, "pose": poses.shape[0]}
+    assert ds.sizes == {"design": 6, "pose": poses.shape[0], "component": 6}
+    np.testing.assert_array_equal(ds.poses.values, poses)
     for i, d in enumerate(designs):
         robot = De.design_robot(cogiro, **d)
         direct = W.sweep(robot, poses, quantities=("statics", "pose_error", "platform_frequency"))
@@ -122,3 +130,277 @@ def test_dask_equals_local(cogiro, poses, local):
 def test_failed_design_has_a_status(cogiro, poses):
     res = De.evaluate(cogiro, {"tension_max": 0.5}, poses[:2])
     assert res.status.startswith("InvalidConfigError") and np.isnan(res.objectives["cable_mass"])
+
+
+# -- study files ------------------------------------------------------------------------------
+
+STUDY = Path(__file__).resolve().parents[1] / "examples" / "studies" / "cogiro_design.toml"
+
+MINIMAL = {
+    "robot": "cogiro",
+    "poses": {"x": [-1.0, 1.0, 2], "y": 0.0, "z": 2.0},
+    "parameters": {"diameter": [0.004, 0.006]},
+}
+
+
+def _spec_text(**changes):
+    """MINIMAL with ``changes`` (``"poses.x": None`` removes a key) as TOML text."""
+    data = copy.deepcopy(MINIMAL)
+    for dotted, value in changes.items():
+        *tables, key = dotted.split(".")
+        d = data
+        for t in tables:
+            d = d.setdefault(t, {})
+        if value is None:
+            d.pop(key, None)
+        else:
+            d[key] = value
+    return tomli_w.dumps(data)
+
+
+@pytest.fixture(scope="module")
+def study():
+    spec = De.load_spec(STUDY)
+    return spec, De.run_spec(spec)
+
+
+def test_study_file_is_read_as_written(study):
+    spec, _ = study
+    assert spec.name == "CoGiRo: cable diameter and material"
+    assert spec.robot == "cogiro" and spec.base == Robot.example("cogiro")
+    assert spec.objectives == ("worst_platform_frequency", "cable_mass")
+    assert [str(c) for c in spec.constraints] == [
+        "feasible_fraction >= 0.9",
+        "peak_tension_ratio <= 1.0",
+        "worst_pose_error <= 0.004",
+    ]
+    assert spec.constraints[2] == De.Constraint(
+        objective="worst_pose_error", operator="<=", bound=0.004
+    )
+    assert spec.levels == {"diameter": (0.003, 0.004, 0.006), "material": ("steel", "dyneema")}
+    assert spec.bounds == {} and spec.load == 20.0 and spec.chosen is None
+    assert spec.poses == De.PoseSet(
+        x=(-6.0, 6.0, 4), y=(-4.0, 4.0, 3), z=(1.5, 2.5, 2), keep="feasible"
+    )
+    assert spec.out == STUDY.parent / "cogiro_design.nc"  # relative to the study file
+
+
+def test_study_file_round_trips(study, tmp_path):
+    spec, _ = study
+    text = spec.to_toml_string()
+    again = De.parse_spec(text, base_dir=tmp_path)  # paths were written absolute
+    assert again == spec
+    ranged = De.parse_spec(
+        _spec_text(
+            **{
+                "parameters.exit_scale": {"min": 0.9, "max": 1.1},
+                "parameters.material": "dyneema",
+                "search": {"population": 4, "generations": 1, "seed": 3},
+                "load": [0.0, 0.0, -50.0, 0.0, 0.0, 0.0],
+                "chosen": 1,
+                "out": "x.json",
+            }
+        ),
+        base_dir=tmp_path,
+    )
+    assert ranged.bounds == {"exit_scale": (0.9, 1.1)} and ranged.levels["material"] == ("dyneema",)
+    assert ranged.search == De.SearchOptions(population=4, generations=1, seed=3)
+    assert ranged.load == (0.0, 0.0, -50.0, 0.0, 0.0, 0.0) and ranged.out == tmp_path / "x.json"
+    assert De.parse_spec(ranged.to_toml_string()) == ranged
+
+
+def test_study_csv_poses_and_a_robot_file_beside_it(tmp_path):
+    (tmp_path / "robot.toml").write_text(Robot.example("r8").to_toml_string(), encoding="utf-8")
+    (tmp_path / "p.csv").write_text("x,y,z\n0,0,1\n0.1,0,1\n", encoding="utf-8")
+    text = _spec_text(robot="robot.toml", poses={"csv": "p.csv"})
+    spec = De.parse_spec(text, base_dir=tmp_path)
+    assert spec.robot == str(tmp_path / "robot.toml") and spec.base.name == "R8"
+    np.testing.assert_array_equal(spec.poses.poses(spec.base)[:, :3], [[0, 0, 1], [0.1, 0, 1]])
+
+
+BAD_SPECS = [
+    ({"colour": "red"}, "colour"),
+    ({"robot": None}, "robot"),
+    ({"robot": "no_such_robot"}, "robot"),
+    ({"name": 3}, "name"),
+    ({"poses": None}, "poses"),
+    ({"poses.w": 1.0}, "poses.w"),
+    ({"poses.x": [1.0, 2.0]}, "poses.x"),
+    ({"poses.x": [1.0, 2.0, 0]}, "poses.x"),
+    ({"poses.x": "wide"}, "poses.x"),
+    ({"poses.x": None}, "poses.x"),
+    ({"poses.x": [1e7, 2e7, 2]}, "poses.x"),
+    ({"poses.keep": "some"}, "poses.keep"),
+    ({"poses.csv": "p.csv"}, "poses.x"),
+    ({"poses.rotation": [0.0, 0.0]}, "poses.rotation"),
+    ({"parameters.colour": ["red"]}, "parameters.colour"),
+    ({"parameters.diameter": [-0.004]}, "parameters.diameter"),
+    ({"parameters.diameter": ["thick"]}, "parameters.diameter"),
+    ({"parameters.diameter": []}, "parameters.diameter"),
+    ({"parameters.material": ["wood"]}, "parameters.material"),
+    ({"parameters.diameter": {"min": 0.003}}, "parameters.diameter"),
+    ({"parameters.diameter": {"min": 0.01, "max": 0.003}}, "parameters.diameter"),
+    ({"parameters.diameter": {"min": 0.003, "max": 0.01, "step": 1}}, "parameters.diameter.step"),
+    ({"parameters.material": {"min": 1.0, "max": 2.0}}, "parameters.material"),
+    ({"parameters": "diameter"}, "parameters"),
+    ({"search": {"population": 4}}, "search"),
+    (
+        {"parameters.diameter": {"min": 0.003, "max": 0.01}, "search": {"population": 1}},
+        "search.population",
+    ),
+    (
+        {"parameters.diameter": {"min": 0.003, "max": 0.01}, "search": {"colour": 1}},
+        "search.colour",
+    ),
+    ({"objectives": ["speed"]}, "objectives"),
+    ({"objectives": []}, "objectives"),
+    ({"objectives": ["cable_mass", "cable_mass"]}, "objectives"),
+    ({"objectives": "cable_mass"}, "objectives"),
+    ({"constraints": ["cable_mass < 3"]}, "constraints[0]"),
+    ({"constraints": ["speed <= 3"]}, "constraints[0]"),
+    ({"constraints": ["cable_mass <= heavy"]}, "constraints[0]"),
+    ({"constraints": "cable_mass <= 3"}, "constraints"),
+    ({"load": "heavy"}, "load"),
+    ({"load": [1.0, 2.0]}, "load"),
+    ({"load": -1.0}, "load"),
+    ({"chosen": -1}, "chosen"),
+    ({"chosen": 1.5}, "chosen"),
+    ({"out": "results.txt"}, "out"),
+]
+
+
+@pytest.mark.parametrize(("changes", "field"), BAD_SPECS, ids=[f for _, f in BAD_SPECS])
+def test_every_bad_entry_is_an_error_naming_it(changes, field, tmp_path):
+    text = _spec_text(**changes)
+    assert "[" in text  # a valid TOML document
+    with pytest.raises(InvalidInputError) as info:
+        spec = De.parse_spec(text, base_dir=tmp_path, source="study.toml")
+        spec.poses.poses(spec.base)  # the grid is checked when the poses are made
+    assert info.value.field == field
+    assert str(info.value).startswith(f"study.toml: {field}: ") or field in str(info.value)
+
+
+def test_unreadable_study_files(tmp_path):
+    with pytest.raises(InvalidInputError, match="not found") as info:
+        De.load_spec(tmp_path / "missing.toml")
+    assert info.value.field == "path"
+    bad = tmp_path / "bad.toml"
+    bad.write_text("robot = \n", encoding="utf-8")
+    with pytest.raises(InvalidInputError, match="not valid TOML") as info:
+        De.load_spec(bad)
+    assert info.value.field == "path"
+
+
+def test_chosen_beyond_the_designs_and_no_feasible_pose(tmp_path):
+    spec = De.parse_spec(_spec_text(chosen=2, **{"poses.x": 0.0}), base_dir=tmp_path)
+    with pytest.raises(InvalidInputError) as info:
+        De.run_spec(spec)
+    assert info.value.field == "chosen"
+    far = De.parse_spec(
+        _spec_text(**{"poses.x": 40.0, "poses.keep": "feasible"}), base_dir=tmp_path
+    )
+    with pytest.raises(InvalidInputError) as info:
+        far.poses.poses(far.base)
+    assert info.value.field == "poses.keep"
+
+
+def test_study_equals_sweep_designs_on_the_feasible_grid(study):
+    _, ds = study
+    base = Robot.example("cogiro")
+    g = np.asarray(W.grid(base, x=(-6, 6, 4), y=(-4, 4, 3), z=(1.5, 2.5, 2)))
+    ok = F.feasibility(base, g).feasible
+    assert 0 < ok.sum() < g.shape[0]  # the grid reaches beyond the feasible workspace
+    designs = De.full_factorial(
+        {"diameter": [0.003, 0.004, 0.006], "material": ["steel", "dyneema"]}
+    )
+    direct = De.sweep_designs(base, designs, g[ok], load=20.0)
+    assert ds.sizes["design"] == 6 and ds.sizes["pose"] == ok.sum()
+    np.testing.assert_array_equal(ds.poses.values, g[ok])
+    for key in direct.data_vars:
+        np.testing.assert_array_equal(ds[key].values, direct[key].values, err_msg=key)
+
+
+def test_constraints_take_designs_out_of_the_pareto_set(study):
+    _, ds = study
+    keys = ["worst_platform_frequency", "cable_mass"]
+    values = np.stack([ds[k].values for k in keys], axis=1)
+    free = De.pareto_mask(values, ["max", "min"])
+    meets = De.constraint_mask(ds, ["worst_pose_error <= 0.004", "feasible_fraction >= 0.9"])
+    np.testing.assert_array_equal(meets, ds.worst_pose_error.values <= 0.004)
+    np.testing.assert_array_equal(ds.meets_constraints.values, meets)
+    bound = ds.pareto.values
+    # The lightest design and the stiffest one are Pareto-optimal but break the pose-error bound.
+    lightest, stiffest = np.argmin(values[:, 1]), np.argmax(values[:, 0])
+    assert free[lightest] and free[stiffest]
+    assert not meets[lightest] and not meets[stiffest]
+    assert not bound[lightest] and not bound[stiffest]
+    assert not np.any(bound & ~meets) and bound.any()
+    np.testing.assert_array_equal(bound, De.pareto_mask(values, ["max", "min"], feasible=meets))
+    # Among the designs meeting the constraints the set is that of their own objectives.
+    np.testing.assert_array_equal(bound[meets], De.pareto_mask(values[meets], ["max", "min"]))
+    # Ranking: the Pareto designs first, the failed/violating ones after those meeting all.
+    rank = ds["rank"].values
+    assert sorted(rank) == list(range(1, 7))
+    assert rank[bound].max() < rank[meets & ~bound].min() <= rank[meets].max() < rank[~meets].min()
+
+
+def test_the_chosen_design_follows_the_stated_rule(study):
+    _, ds = study
+    f = ds.worst_platform_frequency.values
+    pareto = ds.pareto.values
+    best = int(np.flatnonzero(pareto)[np.argmax(f[pareto])])
+    assert ds.attrs["chosen_design"] == best and ds["rank"].values[best] == 1
+    assert ds.attrs["chosen_rule"] == De.CHOSEN_RULE
+    given = De.rank_designs(ds, ["cable_mass"], chosen=4)
+    assert given.attrs["chosen_design"] == 4 and given.attrs["chosen_rule"] == "given by the user"
+    # Ties in the first objective go to the next one, then to the lower design number.
+    v = np.array([[1.0, 5.0], [2.0, 4.0], [2.0, 3.0], [2.0, 3.0]])
+    assert De.choose_design(v, ["max", "min"], np.array([True, True, True, True])) == 2
+    assert De.choose_design(v, ["max", "min"], np.zeros(4, dtype=bool)) == -1
+    none = De.rank_designs(ds, ["cable_mass"], constraints=["cable_mass <= 0"])
+    assert none.attrs["chosen_design"] == -1 and not none.pareto.values.any()
+
+
+def test_constraint_objects():
+    c = De.Constraint.parse(" peak_tension_ratio<=1 ")
+    assert (c.objective, c.operator, c.bound) == ("peak_tension_ratio", "<=", 1.0)
+    np.testing.assert_array_equal(c.holds([0.5, 1.0, 1.5, np.nan]), [True, True, False, False])
+    np.testing.assert_array_equal(c.violation([0.5, 1.5, np.nan]), [-0.5, 0.5, np.inf])
+    ge = De.Constraint(objective="feasible_fraction", operator=">=", bound=0.9)
+    np.testing.assert_array_equal(ge.holds([0.95, 0.9, 0.5]), [True, True, False])
+    assert De.Constraint.parse(str(ge)) == ge
+    with pytest.raises(InvalidInputError, match="finite"):
+        De.Constraint(objective="cable_mass", operator="<=", bound=math.inf)
+
+
+def test_nsga2_with_a_constraint_and_a_ranged_study(cogiro, poses, tmp_path):
+    import pymoo  # noqa: F401
+
+    cons = ["cable_mass <= 20"]
+    designs, mask = De.optimize(
+        cogiro,
+        {"diameter": (0.003, 0.01)},
+        poses[:4],
+        fixed={"material": "steel"},
+        constraints=cons,
+        population=4,
+        generations=2,
+        seed=1,
+    )
+    mass = np.array([d.objectives["cable_mass"] for d in designs])
+    assert (mass > 20).any() and (mass <= 20).any()  # the search met both sides of the bound
+    assert mask.any() and not np.any(mask & (mass > 20))
+    text = _spec_text(
+        **{
+            "parameters.diameter": {"min": 0.003, "max": 0.01},
+            "parameters.material": "steel",
+            "constraints": cons,
+            "search": {"population": 4, "generations": 2, "seed": 1},
+            "poses": {"csv": str(tmp_path / "p.csv")},
+        }
+    )
+    np.savetxt(tmp_path / "p.csv", poses[:4], delimiter=",", header="x,y,z,rx,ry,rz", comments="")
+    ds = De.run_spec(De.parse_spec(text, base_dir=tmp_path))
+    np.testing.assert_array_equal(ds.cable_mass.values, mass)
+    np.testing.assert_array_equal(ds.pareto.values, mask)
+    assert list(ds.material.values) == ["steel"] * len(designs)

@@ -89,7 +89,7 @@ COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
 """Labels of the ``component`` dimension (the first three for a point platform)."""
 AXES = ("x", "y", "z")
 """Labels of the ``axis`` dimension (a world-frame 3-vector)."""
-TABLE_DIMS = ("model", "modes", "pose", "load", "mode", "frequency", "x", "y", "z")
+TABLE_DIMS = ("model", "modes", "design", "pose", "load", "mode", "frequency", "x", "y", "z")
 """Dimensions that number the rows of a CSV file (those a dataset has, in this order)."""
 COMPLEX_DIM = "complex_part"
 """Trailing dimension (``real``, ``imag``) of a complex variable in a file."""
