@@ -404,3 +404,67 @@ def test_nsga2_with_a_constraint_and_a_ranged_study(cogiro, poses, tmp_path):
     np.testing.assert_array_equal(ds.cable_mass.values, mass)
     np.testing.assert_array_equal(ds.pareto.values, mask)
     assert list(ds.material.values) == ["steel"] * len(designs)
+
+
+# -- plots ------------------------------------------------------------------------------------
+
+
+def test_pareto_front_plot(study):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from cdpr_fast import plotting as P
+
+    _, ds = study
+    ax = P.plot_pareto_front(ds, "cable_mass", "worst_platform_frequency")
+    try:
+        assert ax.get_xlabel() == "cable_mass [kg]"
+        assert ax.get_ylabel() == "worst_platform_frequency [Hz]"
+        pareto, meets = ds.pareto.values, ds.meets_constraints.values
+        front = next(line for line in ax.lines if line.get_label() == "Pareto set")
+        np.testing.assert_array_equal(
+            np.sort(front.get_xdata()), np.sort(ds.cable_mass.values[pareto])
+        )
+        by_label = {c.get_label(): c.get_offsets() for c in ax.collections}
+        assert len(by_label["designs"]) == meets.sum()
+        assert len(by_label["breaks a constraint"]) == (~meets).sum()
+        chosen = ds.attrs["chosen_design"]
+        star = by_label[f"chosen (design {chosen})"]
+        np.testing.assert_array_equal(
+            star, [[ds.cable_mass.values[chosen], ds.worst_platform_frequency.values[chosen]]]
+        )
+    finally:
+        plt.close("all")
+    with pytest.raises(InvalidInputError, match="speed"):
+        P.plot_pareto_front(ds, "speed", "cable_mass")
+
+
+def test_objectives_vs_parameter_plot(study):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from cdpr_fast import plotting as P
+
+    _, ds = study
+    axes = P.plot_objectives_vs_parameter(ds, "diameter")
+    try:
+        assert [a.get_ylabel() for a in axes] == [
+            "worst_platform_frequency [Hz]",
+            "cable_mass [kg]",
+        ]
+        assert {a.get_xlabel() for a in axes} == {"diameter [m]"}
+        lines = {ln.get_label(): ln for ln in axes[1].lines}
+        assert set(lines) == {"material = steel", "material = dyneema"}  # coloured by material
+        steel = ds.material.values == "steel"
+        np.testing.assert_array_equal(
+            lines["material = steel"].get_xdata(), ds.diameter.values[steel]
+        )
+        np.testing.assert_array_equal(
+            lines["material = steel"].get_ydata(), ds.cable_mass.values[steel]
+        )
+    finally:
+        plt.close("all")
+    with pytest.raises(InvalidInputError, match="numeric"):
+        P.plot_objectives_vs_parameter(ds, "material")

@@ -1,10 +1,10 @@
-"""Plots of robots, pose errors, natural frequencies, FRFs and workspace maps (matplotlib).
+"""Plots of robots, pose errors, natural frequencies, FRFs, workspace maps and design studies.
 
 matplotlib is imported only inside the functions. Each function draws on ``ax`` (or on new axes
 of a new figure when ``ax`` is None), returns the Axes and never calls ``plt.show()``. No physics
 is computed here: every function plots results of :mod:`cdpr_fast.statics`,
-:mod:`cdpr_fast.dynamics` or :mod:`cdpr_fast.workspace` (cable profiles from
-:func:`cdpr_fast.analysis.cable_profiles`).
+:mod:`cdpr_fast.dynamics`, :mod:`cdpr_fast.workspace` or :mod:`cdpr_fast.design` (cable profiles
+from :func:`cdpr_fast.analysis.cable_profiles`).
 
 Units on the axes: positions in m, pose errors in mm (mrad for rotations), frequencies in Hz,
 receptances in m/N (translations) or rad/(N m) (rotations).
@@ -38,6 +38,8 @@ __all__ = [
     "plot_frequencies",
     "plot_frf",
     "plot_mode",
+    "plot_objectives_vs_parameter",
+    "plot_pareto_front",
     "plot_pose_error",
     "plot_robot",
     "plot_tensions",
@@ -1099,3 +1101,212 @@ def plot_workspace_slice(
     ax.set_aspect("equal")
     ax.set_title(f"{axis} = {coords[k][int(index)]:.4g} m", fontsize=9)
     return ax
+
+
+# -- design studies -----------------------------------------------------------------------------
+
+
+def _label(name: str, units: Mapping[str, str]) -> str:
+    unit = units.get(name, "")
+    return f"{name} [{unit}]" if unit else name
+
+
+def _design_values(dataset: Any, name: str) -> FloatArray:
+    if name not in dataset:
+        raise _invalid(name, f"not a variable of the design dataset (have: {', '.join(dataset)})")
+    return np.asarray(dataset[name].values, dtype=float)
+
+
+def plot_pareto_front(
+    dataset: Any,
+    x: str,
+    y: str,
+    ax: Axes | None = None,
+    *,
+    annotate: bool = True,
+) -> Axes:
+    """Two objectives of every design: the Pareto set highlighted, the chosen design marked.
+
+    Grey dots: the designs meeting the constraints; grey crosses: those breaking one; blue
+    dots joined by a line (in the order of ``x``): the Pareto designs (``pareto``); red star:
+    the chosen design (attribute ``chosen_design``, :data:`cdpr_fast.design.CHOSEN_RULE`).
+    Designs that failed (NaN) are not drawn.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`cdpr_fast.design.rank_designs` (or :func:`cdpr_fast.design.run_spec`).
+    x, y : str
+        Objectives (keys of :data:`cdpr_fast.design.OBJECTIVES`) on the horizontal and vertical
+        axes; labelled with their units (:data:`cdpr_fast.design.OBJECTIVE_UNITS`).
+    ax : matplotlib.axes.Axes, optional
+    annotate : bool, optional
+        Write the design number beside each Pareto design.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+
+    Raises
+    ------
+    InvalidInputError
+        An objective or ``pareto`` missing from the dataset.
+    """
+    from .design import OBJECTIVE_UNITS
+
+    vx, vy = _design_values(dataset, x), _design_values(dataset, y)
+    pareto = np.asarray(_design_values(dataset, "pareto"), dtype=bool)
+    meets = (
+        np.asarray(dataset["meets_constraints"].values, dtype=bool)
+        if "meets_constraints" in dataset
+        else np.ones(vx.shape, dtype=bool)
+    )
+    chosen = int(dataset.attrs.get("chosen_design", -1))
+    if ax is None:
+        ax = _new_axes()
+    ok = np.isfinite(vx) & np.isfinite(vy)
+    ax.scatter(vx[ok & meets], vy[ok & meets], c="0.6", s=22, label="designs", zorder=2)
+    if np.any(ok & ~meets):
+        ax.scatter(
+            vx[ok & ~meets],
+            vy[ok & ~meets],
+            c="0.6",
+            marker="x",
+            s=26,
+            label="breaks a constraint",
+            zorder=2,
+        )
+    front = np.flatnonzero(pareto & ok)
+    if front.size:
+        order = front[np.argsort(vx[front], kind="stable")]
+        ax.plot(vx[order], vy[order], "-o", color="C0", ms=6, lw=1.2, label="Pareto set", zorder=3)
+        if annotate:
+            for i in order:
+                ax.annotate(
+                    str(int(dataset["design"].values[i])),
+                    (vx[i], vy[i]),
+                    textcoords="offset points",
+                    xytext=(5, 4),
+                    fontsize=8,
+                    color="C0",
+                )
+    if 0 <= chosen < vx.size and ok[chosen]:
+        ax.scatter(
+            [vx[chosen]],
+            [vy[chosen]],
+            marker="*",
+            s=220,
+            c="C3",
+            edgecolors="k",
+            linewidths=0.6,
+            label=f"chosen (design {chosen})",
+            zorder=4,
+        )
+    ax.set_xlabel(_label(x, OBJECTIVE_UNITS))
+    ax.set_ylabel(_label(y, OBJECTIVE_UNITS))
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_objectives_vs_parameter(
+    dataset: Any,
+    parameter: str,
+    objectives: Sequence[str] | None = None,
+    axes: Sequence[Axes] | None = None,
+    *,
+    by: str | None = None,
+) -> list[Axes]:
+    """Each objective against a numeric design parameter, one line per level of another.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`cdpr_fast.design.sweep_designs` or :func:`cdpr_fast.design.run_spec`.
+    parameter : str
+        A numeric parameter of the designs (``diameter`` [m], ``exit_scale``, ``tension_max``
+        [N]) on the horizontal axes.
+    objectives : sequence of str, optional
+        One panel each; default the dataset's ``objectives`` attribute (or all of
+        :data:`cdpr_fast.design.OBJECTIVES`).
+    axes : sequence of matplotlib.axes.Axes, optional
+        One per objective (default: a new figure, one row of panels).
+    by : str, optional
+        A parameter whose levels colour the lines (e.g. ``material``); default: the first other
+        parameter with more than one level, if any. Pareto designs (``pareto``) are ringed.
+
+    Returns
+    -------
+    list of matplotlib.axes.Axes
+        Horizontal axes ``<parameter> [unit]``, vertical ``<objective> [unit]``.
+
+    Raises
+    ------
+    InvalidInputError
+        A missing or non-numeric ``parameter``, an unknown objective or ``by``, or as many
+        axes as objectives not given.
+    """
+    from .design import OBJECTIVE_UNITS, OBJECTIVES, PARAMETER_UNITS, PARAMETERS
+
+    if parameter not in dataset:
+        raise _invalid("parameter", f"{parameter!r} is not a parameter of the designs")
+    try:
+        px = np.asarray(dataset[parameter].values, dtype=float)
+    except (TypeError, ValueError):
+        raise _invalid("parameter", f"{parameter!r} is not numeric") from None
+    if objectives is None:
+        named = str(dataset.attrs.get("objectives", "")).split()
+        objectives = named or list(OBJECTIVES)
+    keys = list(objectives)
+    for k in keys:
+        if k not in OBJECTIVES or k not in dataset:
+            raise _invalid("objectives", f"unknown objective {k!r}")
+    if by is None:
+        others = [p for p in PARAMETERS if p in dataset and p != parameter]
+        by = next((p for p in others if np.unique(dataset[p].values).size > 1), None)
+    elif by not in dataset or by == parameter:
+        raise _invalid("by", f"{by!r} is not another parameter of the designs")
+    groups = (
+        np.asarray(dataset[by].values).astype(str)
+        if by is not None
+        else np.full(px.shape, "", dtype=str)
+    )
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        fig = plt.figure(figsize=(4.2 * len(keys), 3.6), layout="constrained")
+        axes = [fig.add_subplot(1, len(keys), i + 1) for i in range(len(keys))]
+    axes = list(axes)
+    if len(axes) != len(keys):
+        raise _invalid("axes", f"expected {len(keys)} axes (one per objective), got {len(axes)}")
+    pareto = (
+        np.asarray(dataset["pareto"].values, dtype=bool)
+        if "pareto" in dataset
+        else np.zeros(px.shape, dtype=bool)
+    )
+    levels = list(dict.fromkeys(groups.tolist()))
+    for ax, key in zip(axes, keys, strict=True):
+        v = np.asarray(dataset[key].values, dtype=float)
+        for j, level in enumerate(levels):
+            sel = np.flatnonzero((groups == level) & np.isfinite(v) & np.isfinite(px))
+            order = sel[np.argsort(px[sel], kind="stable")]
+            label = f"{by} = {level}" if by is not None else None
+            ax.plot(px[order], v[order], "-o", color=f"C{j}", ms=4, label=label)
+        ring = pareto & np.isfinite(v) & np.isfinite(px)
+        if ring.any():
+            ax.scatter(
+                px[ring],
+                v[ring],
+                s=90,
+                facecolors="none",
+                edgecolors="k",
+                linewidths=0.9,
+                label="Pareto set",
+                zorder=3,
+            )
+        ax.set_xlabel(_label(parameter, PARAMETER_UNITS))
+        ax.set_ylabel(_label(key, OBJECTIVE_UNITS))
+        ax.grid(True, alpha=0.3)
+    if by is not None or pareto.any():
+        axes[0].legend(fontsize=8)
+    return axes
