@@ -468,3 +468,30 @@ def test_objectives_vs_parameter_plot(study):
         plt.close("all")
     with pytest.raises(InvalidInputError, match="numeric"):
         P.plot_objectives_vs_parameter(ds, "material")
+
+
+# -- the report -------------------------------------------------------------------------------
+
+
+def test_design_report_page(study, tmp_path):
+    import json
+
+    from cdpr_fast import report
+
+    _, ds = study
+    page = report.design_report(ds, tmp_path / "rep", command="cdpr-fast design s.toml")
+    text = page.read_text(encoding="utf-8")
+    for name in ("pareto_front", "objectives_vs_parameter", "chosen_pose_error_catenary"):
+        assert f'<figure id="{name}"' in text
+    assert "cdpr-fast design s.toml" in text and "worst_platform_frequency [Hz]" in text
+    numbers = json.loads((tmp_path / "rep" / "report.json").read_text(encoding="utf-8"))
+    assert numbers["chosen_design"] == ds.attrs["chosen_design"]
+    assert [d["rank"] for d in numbers["designs"]] == ds["rank"].values.tolist()
+    assert report.report_files(tmp_path / "rep") == ["report.html", "report.json"]
+    # No design meets the constraints: no chosen design, no maps, still a page.
+    none = De.rank_designs(ds, ["cable_mass"], constraints=["cable_mass <= 0"])
+    text = report.design_report(none, tmp_path / "none").read_text(encoding="utf-8")
+    assert "No design is chosen" in text and "chosen_pose_error" not in text
+    with pytest.raises(InvalidInputError, match="ranked design dataset") as info:
+        report.design_report(ds.drop_vars("rank"), tmp_path / "bad")
+    assert info.value.field == "dataset" and not (tmp_path / "bad").exists()

@@ -5,7 +5,8 @@ directory first, since it must work when sent without the files beside it. A pro
 it loads the report in a frame and, once the report has loaded, inspects every ``<img>`` of the
 report's own document (the figures are embedded as PNG ``data:`` URIs, decoded by the browser)
 and records which ones failed; Chromium's ``--dump-dom`` returns the result. A screenshot of the
-report is written too, for the eye (``CDPR_REPORT_SCREENSHOT=path`` keeps it).
+report is written too, for the eye (``CDPR_REPORT_SCREENSHOT=path`` keeps it). The same for the
+page of a design study (:func:`cdpr_fast.report.design_report`).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ if CHROMIUM is None and os.environ.get("CI"):
     pytest.fail("chromium is required in CI (.ci/run installs it)", pytrace=False)
 pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed")
 
+STUDY = Path(__file__).resolve().parents[1] / "examples" / "studies" / "cogiro_design.toml"
 IMG = re.compile(r'<img\s[^>]*src="([^"]+)"')
 PROBE = """<!doctype html><html><body><pre id="out">pending</pre>
 <iframe id="page" src="{page}" width="1200" height="800"></iframe><script>
@@ -69,8 +71,8 @@ def chromium(*args: str, timeout: float = 60) -> subprocess.CompletedProcess[str
     )
 
 
-def test_report_page_and_every_image_load_in_chromium(r8, tmp_path):
-    out = report.write_report(r8, tmp_path / "rep", workspace_shape=(4, 4))
+def assert_page_loads(out: Path, tmp_path: Path, screenshot_env: str) -> None:
+    """The page ``out``, sent alone, loads in Chromium with every image; a screenshot renders."""
     assert out.name == report.PAGE
     # Sent alone: the page without report.json or anything else beside it.
     alone = tmp_path / "mail"
@@ -92,6 +94,23 @@ def test_report_page_and_every_image_load_in_chromium(r8, tmp_path):
     expected = f"loaded {len(srcs)} of {len(srcs)}; sections {n_sections}"
     assert result.group(1) == expected, result.group(1)
     # And the page itself renders (a screenshot of some size is produced).
-    shot = Path(os.environ.get("CDPR_REPORT_SCREENSHOT", tmp_path / "report.png"))
+    shot = Path(os.environ.get(screenshot_env, tmp_path / "report.png"))
     run = chromium("--window-size=1400,3000", f"--screenshot={shot}", page.as_uri())
     assert shot.exists() and shot.stat().st_size > 20_000, run.stderr[-500:]
+
+
+def test_report_page_and_every_image_load_in_chromium(r8, tmp_path):
+    out = report.write_report(r8, tmp_path / "rep", workspace_shape=(4, 4))
+    assert_page_loads(out, tmp_path, "CDPR_REPORT_SCREENSHOT")
+
+
+def test_design_report_and_every_image_load_in_chromium(tmp_path):
+    """The design study's page (``CDPR_DESIGN_SCREENSHOT=path`` keeps its screenshot)."""
+    from cdpr_fast import design
+
+    ds = design.run_spec(design.load_spec(STUDY))
+    out = report.design_report(ds, tmp_path / "study", command=["cdpr-fast", "design", "x.toml"])
+    text = out.read_text(encoding="utf-8")
+    for name in ("pareto_front", "objectives_vs_parameter", "chosen_first_platform_frequency_dsm"):
+        assert f'<figure id="{name}"' in text, name
+    assert_page_loads(out, tmp_path, "CDPR_DESIGN_SCREENSHOT")

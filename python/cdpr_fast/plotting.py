@@ -1306,6 +1306,7 @@ def plot_objectives_vs_parameter(
             )
         ax.set_xlabel(_label(parameter, PARAMETER_UNITS))
         ax.set_ylabel(_label(key, OBJECTIVE_UNITS))
+        ax.locator_params(axis="x", nbins=5)
         ax.grid(True, alpha=0.3)
     if by is not None or pareto.any():
         axes[0].legend(fontsize=8)

@@ -1,4 +1,7 @@
-"""The HTML report of one robot: statics, stiffness, pose error, modes, FRF and workspace maps.
+"""HTML reports of one robot (:func:`write_report`) or of a design study (:func:`design_report`).
+
+The design report holds the designs ranked, the Pareto front, the objectives against the
+parameters, the chosen design and its workspace maps.
 
 :func:`write_report` (also ``cdpr-fast report ROBOT.toml --out DIR``) runs every analysis of the
 package at one pose and writes ``report.html`` (:data:`PAGE`) and the numbers as ``report.json``.
@@ -56,12 +59,15 @@ from .analysis import (
     status_counts,
     workspace_maps,
 )
+from .design import CONTINUOUS, OBJECTIVE_UNITS, OBJECTIVES, PARAMETER_UNITS, PARAMETERS
 from .dynamics import FrfPeak, Modes
 from .errors import CdprError, InvalidInputError, collect_warnings
 from .plotting import (
     plot_feasibility_slice,
     plot_frequencies,
     plot_frf,
+    plot_objectives_vs_parameter,
+    plot_pareto_front,
     plot_pose_error,
     plot_robot,
     plot_tensions,
@@ -82,6 +88,7 @@ __all__ = [
     "PAGE",
     "REPORT_FILES",
     "SAG_FRACTION",
+    "design_report",
     "report_files",
     "write_report",
 ]
@@ -138,6 +145,7 @@ img { max-width: 100%; border: 1px solid #eee; }
 figcaption { font-size: 85%; color: #555; }
 .note { background: #fff8e5; border-left: 4px solid #f0ad4e; padding: .4em .8em; margin: .5em 0; }
 code { background: #f4f4f4; padding: 0 .2em; }
+div.scroll { overflow-x: auto; }
 pre, code { font-family: ui-monospace, SFMono-Regular, Menlo, Consolas, "DejaVu Sans Mono",
             monospace; }
 pre { background: #f6f8fa; border: 1px solid #e1e4e8; padding: .6em .8em; overflow-x: auto;
@@ -1422,3 +1430,338 @@ def _workspace_section(maps: WorkspaceMaps, page: _Page) -> str:
         "platform share above one half (the completeness bound), so no platform frequency.</p>"
         + f'<div class="figs">{"".join(figs)}</div>'
     )
+
+
+# -- design studies -----------------------------------------------------------------------------
+
+DESIGN_SECTIONS = (
+    ("input", "Input"),
+    ("designs", "Designs"),
+    ("pareto-front", "Pareto front"),
+    ("parameters", "Objectives and parameters"),
+    ("chosen", "Chosen design"),
+)
+"""The sections of a design report (their ``id`` and title in the table of contents)."""
+
+MAX_MAP_SLICES = 4
+"""Most z-slices of the chosen design's workspace maps in a design report."""
+
+
+def _unit(name: str) -> str:
+    unit = OBJECTIVE_UNITS.get(name, PARAMETER_UNITS.get(name, ""))
+    return f"{name} [{unit}]" if unit else name
+
+
+def _study_columns(ds: Any) -> tuple[list[str], list[str]]:
+    """The parameters of the designs, and the objectives shown (ranked on, then constrained)."""
+    params = [k for k in PARAMETERS if k in ds.data_vars]
+    ranked = str(ds.attrs.get("objectives", "")).split()
+    constrained = [
+        c.split()[0] for c in str(ds.attrs.get("constraints", "")).split("; ") if c.strip()
+    ]
+    shown = list(dict.fromkeys([*ranked, *constrained])) or list(OBJECTIVES)
+    return params, [k for k in shown if k in ds.data_vars]
+
+
+def _design_rows(ds: Any, designs: Sequence[int]) -> list[list[Any]]:
+    params, shown = _study_columns(ds)
+    rows = []
+    for i in designs:
+        row: list[Any] = [str(i), int(ds["rank"].values[i])]
+        for k in params:
+            v = ds[k].values[i]
+            row.append(float(v) if k in CONTINUOUS and str(v) != "" else str(v))
+        row += [float(ds[k].values[i]) for k in shown]
+        row += [
+            "yes" if ds["meets_constraints"].values[i] else "no",
+            "yes" if ds["pareto"].values[i] else "",
+            str(ds["status"].values[i]),
+        ]
+        rows.append(row)
+    return rows
+
+
+def _design_headers(ds: Any) -> list[str]:
+    params, shown = _study_columns(ds)
+    return [
+        "design",
+        "rank",
+        *(_unit(k) for k in params),
+        *(_unit(k) for k in shown),
+        "constraints met",
+        "Pareto",
+        "status",
+    ]
+
+
+def _chosen_maps(ds: Any, chosen: int, page: _Page) -> str:
+    """The chosen design's per-pose results on z-slices of the study's poses."""
+    poses = np.asarray(ds["poses"].values, dtype=float)
+    status = np.asarray(ds["pose_status"].values[chosen], dtype=float)
+    res = SweepResult(
+        poses=poses,
+        status=np.where(np.isfinite(status), status, -1).astype(np.int32),
+        messages=[""] * poses.shape[0],
+        data={
+            "first_platform_frequency_dsm": np.asarray(
+                ds["first_platform_frequency_dsm"].values[chosen], dtype=float
+            ),
+            "pose_error_catenary": np.asarray(
+                ds["pose_error_catenary"].values[chosen], dtype=float
+            ),
+        },
+    )
+    zs = np.unique(poses[:, 2])
+    shown_z = list(range(min(zs.size, MAX_MAP_SLICES)))
+    figs = []
+    maps = (
+        ("first_platform_frequency_dsm", 1.0, "first platform frequency (DSM) [Hz]", "viridis"),
+        ("pose_error_catenary", 1e3, "|position error| under the load [mm]", "magma_r"),
+    )
+    for q, factor, label, cmap in maps:
+        vals = factor * res.data[q]
+        vals = vals[np.isfinite(vals)]
+        lims = (float(vals.min()), float(vals.max())) if vals.size else (None, None)
+        fig = _new_figure(3.9 * len(shown_z) + 1.0, _map_height(res))
+        axes = []
+        try:
+            for k in shown_z:
+                ax = fig.add_subplot(1, len(shown_z), k + 1)
+                plot_workspace_slice(
+                    res,
+                    q,
+                    ax,
+                    axis="z",
+                    index=k,
+                    vmin=lims[0],
+                    vmax=lims[1],
+                    cmap=cmap,
+                    scale=factor,
+                    colorbar=False,
+                )
+                axes.append(ax)
+        except CdprError as exc:  # poses that are no lattice (a CSV path): no map
+            return f'<p class="note">No workspace maps: {_e(exc)}</p>'
+        fig.colorbar(axes[0].collections[0], ax=axes, label=label)
+        caption = (
+            f"Design {chosen}: {label} at the study's poses, one z-slice per panel (axes x, y "
+            "[m]); grey: poses not in the study or not solved; hatched: no platform mode."
+        )
+        figs.append(page.figure(fig, f"chosen_{q}", caption, wide=True))
+    more = (
+        f" The first {MAX_MAP_SLICES} of {zs.size} heights are shown."
+        if zs.size > MAX_MAP_SLICES
+        else ""
+    )
+    return f"<p>Workspace maps of the chosen design.{more}</p>" + (
+        f'<div class="figs">{"".join(figs)}</div>'
+    )
+
+
+def design_report(
+    dataset: Any,
+    out_dir: str | Path,
+    *,
+    command: str | Sequence[str] | None = None,
+    spec_toml: str | None = None,
+) -> Path:
+    """Write the HTML report of a design study into ``out_dir``.
+
+    The page holds: the command and the study file; the designs ranked (parameters, objectives
+    with units, constraints met, Pareto set, status); the Pareto front of the first two
+    objectives ranked on (:func:`cdpr_fast.plotting.plot_pareto_front`); each objective
+    against the first numeric parameter with more than one level, coloured by a discrete one
+    (:func:`cdpr_fast.plotting.plot_objectives_vs_parameter`); and the chosen design
+    (:data:`cdpr_fast.design.CHOSEN_RULE`): its parameters, objectives and workspace maps (its
+    first platform frequency and pose error at the study's poses, per z-slice). Written whole
+    or not at all, as :func:`write_report` (``report.html``, ``report.json``, the manifest).
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`cdpr_fast.design.run_spec` (or :func:`cdpr_fast.design.rank_designs`).
+    out_dir : str or path
+        Directory to write into (created if needed).
+    command : str or sequence of str, optional
+        The command that produced the study, echoed on the page.
+    spec_toml : str, optional
+        The study file's text, echoed; default the dataset's ``design_spec`` attribute.
+
+    Returns
+    -------
+    pathlib.Path
+        The written ``report.html``.
+
+    Raises
+    ------
+    InvalidInputError
+        Not a ranked design dataset (``dataset``), a bad ``out_dir`` or ``command``.
+    """
+    t0 = time.perf_counter()
+    needed = ("rank", "pareto", "meets_constraints", "status", "poses", "pose_status")
+    missing = [k for k in needed if k not in getattr(dataset, "data_vars", ())]
+    if missing:
+        raise _invalid(
+            "dataset",
+            "expected a ranked design dataset (design.run_spec or rank_designs), missing "
+            f"{missing}",
+        )
+    out = _out_dir(out_dir)
+    call = _check_command(command) or "design_report(<dataset>, ...)"
+    ds = dataset
+    spec_text = spec_toml if spec_toml is not None else str(ds.attrs.get("design_spec", ""))
+    ranked = str(ds.attrs.get("objectives", "")).split() or ["worst_platform_frequency"]
+    chosen = int(ds.attrs.get("chosen_design", -1))
+    n = int(ds.sizes["design"])
+    order = [int(i) for i in np.argsort(np.asarray(ds["rank"].values), kind="stable")]
+    params, shown = _study_columns(ds)
+    staging: _Staging | None = None
+    try:
+        staging = _Staging.create(out)
+        page = _Page(staging.path)
+        with collect_warnings():
+            # -- Pareto front
+            x = ranked[1] if len(ranked) > 1 else "cable_mass"
+            y = ranked[0] if ranked[0] != x else "worst_platform_frequency"
+            fig = _new_figure(7.0, 5.0)
+            plot_pareto_front(ds, x, y, fig.add_subplot())
+            front_note = (
+                ""
+                if len(ranked) > 1
+                else f" (ranked on {ranked[0]} alone; {x} is shown for the trade-off)"
+            )
+            fig_front = page.figure(
+                fig,
+                "pareto_front",
+                f"Pareto front: {_unit(y)} against {_unit(x)} of every design{front_note}. Grey "
+                "dots: designs meeting the constraints; grey crosses: designs breaking one; "
+                "blue: the Pareto set (non-dominated among those meeting the constraints, over "
+                "all the objectives ranked on), numbered; red star: the chosen design.",
+            )
+            # -- objectives against a parameter
+            numeric = [
+                k
+                for k in params
+                if k in CONTINUOUS and np.unique(np.asarray(ds[k].values).astype(str)).size > 1
+            ]
+            if numeric:
+                ncols = min(3, len(shown))
+                nrows = -(-len(shown) // ncols)
+                fig = _new_figure(3.6 * ncols + 0.5, 3.0 * nrows + 0.3)
+                axes = [fig.add_subplot(nrows, ncols, k + 1) for k in range(len(shown))]
+                plot_objectives_vs_parameter(ds, numeric[0], shown, axes)
+                fig_par = page.figure(
+                    fig,
+                    "objectives_vs_parameter",
+                    f"Each objective shown against {_unit(numeric[0])}, one line per level of "
+                    "the other parameter with several levels (if any); ringed: the Pareto set.",
+                    wide=True,
+                )
+                par_html = f'<div class="figs">{fig_par}</div>'
+            else:
+                par_html = '<p class="note">No numeric parameter takes more than one value.</p>'
+            # -- the chosen design
+            if 0 <= chosen < n:
+                chosen_rows: list[list[Any]] = [
+                    [_unit(k), _num(ds[k].values[chosen])] for k in params
+                ]
+                chosen_rows += [[_unit(k), float(ds[k].values[chosen])] for k in OBJECTIVES]
+                chosen_html = (
+                    f"<p>Design {chosen}, rule: {_e(ds.attrs.get('chosen_rule', ''))}.</p>"
+                    + _table(["quantity", "value"], chosen_rows)
+                    + _chosen_maps(ds, chosen, page)
+                )
+            else:
+                chosen_html = (
+                    '<p class="note">No design is chosen: none meets every constraint '
+                    "with finite objectives.</p>"
+                )
+        n_pareto = int(np.sum(ds["pareto"].values))
+        n_meets = int(np.sum(ds["meets_constraints"].values))
+        constraints = str(ds.attrs.get("constraints", "")) or "none"
+        title = str(ds.attrs.get("study", "design study"))
+        robot_name = str(ds.attrs.get("title", "")).removeprefix("cdpr_fast design study of robot ")
+        facts = [
+            ["base robot", robot_name],
+            ["designs", f"{n} ({n_meets} meet the constraints, {n_pareto} Pareto)"],
+            ["poses", f"{int(ds.sizes['pose'])}: {ds.attrs.get('pose_set', '')}"],
+            ["objectives ranked on", ", ".join(_unit(k) for k in ranked)],
+            ["constraints", constraints],
+        ]
+        page.add(
+            f"<h1>{_e(title)}: design study</h1><table>"
+            + "".join(
+                f'<tr><th class="l">{_e(k)}</th><td class="l">{_e(v)}</td></tr>' for k, v in facts
+            )
+            + "</table><nav>On this page: "
+            + "".join(f'<a href="#{k}">{_e(t)}</a>' for k, t in DESIGN_SECTIONS)
+            + "</nav>"
+        )
+        page.add(
+            '<h2 id="input">Input</h2>'
+            f"<p>Command:</p><pre><code>{_e(call)}</code></pre>"
+            f"<details><summary>Study file (TOML, {len(spec_text.splitlines())} lines)"
+            f"</summary><pre><code>{_e(spec_text)}</code></pre></details>"
+        )
+        page.add(
+            '<h2 id="designs">Designs</h2><p>Ranked: the Pareto designs first, then those '
+            "meeting the constraints, then the others, then the failed ones; within each "
+            f"group by {_e(ranked[0])}.</p>"
+            + '<div class="scroll">'
+            + _table(
+                _design_headers(ds),
+                _design_rows(ds, order),
+                row_classes=["platform" if i == chosen else "" for i in order],
+            )
+            + "</div><p>Highlighted: the chosen design.</p>"
+        )
+        page.add(f'<h2 id="pareto-front">Pareto front</h2><div class="figs">{fig_front}</div>')
+        page.add(f'<h2 id="parameters">Objectives and parameters</h2>{par_html}')
+        page.add(f'<h2 id="chosen">Chosen design</h2>{chosen_html}')
+        seconds = time.perf_counter() - t0
+        data = {
+            "study": title,
+            "command": call,
+            "chosen_design": chosen,
+            "chosen_rule": ds.attrs.get("chosen_rule", ""),
+            "objectives": ranked,
+            "constraints": constraints,
+            "designs": [
+                {
+                    "design": i,
+                    "rank": int(ds["rank"].values[i]),
+                    "parameters": {k: ds[k].values[i].item() for k in params},
+                    "objectives": {k: float(ds[k].values[i]) for k in OBJECTIVES},
+                    "meets_constraints": bool(ds["meets_constraints"].values[i]),
+                    "pareto": bool(ds["pareto"].values[i]),
+                    "status": str(ds["status"].values[i]),
+                }
+                for i in range(n)
+            ],
+            "version": __version__,
+            "seconds": seconds,
+        }
+        (page.out / "report.json").write_text(
+            json.dumps(jsonable(data), indent=1), encoding="utf-8"
+        )
+        page.files.append("report.json")
+        page.add(
+            f'<footer>Numbers (SI units): <a href="report.json">report.json</a>, written beside '
+            f"this page. Written by cdpr_fast {_e(__version__)} on "
+            f"{_e(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))} in {seconds:.1f} s. "
+            "Pareto sets: non-dominated designs; NSGA-II: Deb et al. (2002).</footer>"
+        )
+        (page.out / PAGE).write_text(
+            '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            '<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f"<title>{_e(title)}: cdpr_fast design study</title><style>{CSS}</style></head>"
+            f"<body>{''.join(page.parts)}</body></html>\n",
+            encoding="utf-8",
+        )
+        page.files.append(PAGE)
+        staging.publish(page.files)
+    except BaseException:
+        if staging is not None:
+            staging.discard()
+        raise
+    return out / PAGE
