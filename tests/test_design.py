@@ -495,3 +495,66 @@ def test_design_report_page(study, tmp_path):
     with pytest.raises(InvalidInputError, match="ranked design dataset") as info:
         report.design_report(ds.drop_vars("rank"), tmp_path / "bad")
     assert info.value.field == "dataset" and not (tmp_path / "bad").exists()
+
+
+# -- the command line -------------------------------------------------------------------------
+
+
+def test_cli_runs_the_example_study(study, tmp_path, capsys):
+    from cdpr_fast import datasets
+    from cdpr_fast.cli import main
+
+    _, ds = study
+    out = tmp_path / "study.nc"
+    assert main(["design", str(STUDY), "--out", str(out), "--report", str(tmp_path / "rep")]) == 0
+    text = capsys.readouterr().out
+    header = text.splitlines()[1].split()
+    for name in ("diameter [m]", "cable_mass [kg]", "worst_platform_frequency [Hz]"):
+        assert name.split()[0] in header and name.split()[1] in header
+    chosen = ds.attrs["chosen_design"]
+    assert f"chosen design {chosen} (diameter = 0.006, material = dyneema)" in text
+    assert f"wrote {out}" in text and (tmp_path / "rep" / "report.html").is_file()
+    back = datasets.read(out)
+    for key in ds.data_vars:
+        np.testing.assert_array_equal(back[key].values, ds[key].values, err_msg=key)
+    assert back.attrs["chosen_design"] == chosen
+    # The table's rows follow the rank: the first row is the chosen design.
+    first = text.splitlines()[3].split()
+    assert first[:2] == ["1", str(chosen)] and first[-3:] == ["yes", "*", "ok"]
+    # An existing file is refused before any work, and replaced with --overwrite.
+    assert main(["design", str(STUDY), "--out", str(out)]) == 2
+    assert "--overwrite" in capsys.readouterr().err
+
+
+def test_cli_writes_the_design_table_as_csv_and_json(study, tmp_path, capsys):
+    import json
+
+    import pandas as pd
+    from cdpr_fast.cli import main
+
+    _, ds = study
+    assert main(["design", str(STUDY), "--out", str(tmp_path / "t.csv"), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["chosen_design"] == ds.attrs["chosen_design"]
+    assert [d["pareto"] for d in data["designs"]] == ds.pareto.values.tolist()
+    table = pd.read_csv(tmp_path / "t.csv", skiprows=1)
+    assert len(table) == ds.sizes["design"]
+    np.testing.assert_array_equal(table["cable_mass [kg]"], ds.cable_mass.values)
+    np.testing.assert_array_equal(table["material [1]"], ds.material.values)
+    assert table.columns[0] == "design [1]"
+
+
+@pytest.mark.parametrize(
+    ("changes", "field"),
+    [({"parameters.diameter": [0.0]}, "parameters.diameter"), ({"poses.x": [1.0, 2.0]}, "poses.x")],
+)
+def test_cli_bad_study_exits_2_naming_the_field(changes, field, tmp_path, capsys):
+    from cdpr_fast.cli import main
+
+    spec = tmp_path / "bad.toml"
+    spec.write_text(_spec_text(**changes), encoding="utf-8")
+    assert main(["design", str(spec), "--out", str(tmp_path / "x.nc")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("cdpr-fast design: error: ")
+    assert f"{field}: " in err and str(spec) in err
+    assert not (tmp_path / "x.nc").exists()

@@ -18,7 +18,8 @@ grid coordinates within ±:data:`~cdpr_fast.workspace.MAX_COORDINATE` (10⁶ m).
 Subcommands: ``statics``, ``stiffness``, ``modes``, ``frf``, ``workspace``, ``report``,
 ``trajectory``, ``feasible`` (docs/feasible-workspace.md#command-line); where they take a
 robot file, the name of a bundled robot (``cogiro``, ``r8``, ...) works too. ``examples``
-lists the bundled robots; ``caspr`` imports a CASPR model into a robot file (docs/caspr.md).
+lists the bundled robots; ``caspr`` imports a CASPR model into a robot file (docs/caspr.md);
+``design`` runs a design study file (docs/design.md#command-line).
 
 This module only parses arguments and prints: the numbers come from :mod:`cdpr_fast.analysis`
 (re-exported here: :func:`statics_data`, :func:`modes_data`, ...), the report from
@@ -43,6 +44,7 @@ from typing import Any, NoReturn, TextIO
 import numpy as np
 
 from . import __version__, examples
+from . import design as design_study
 from .analysis import (
     MAX_FREQUENCIES,
     MAX_FREQUENCY_HZ,
@@ -77,7 +79,7 @@ from .datasets import (
 )
 from .errors import CdprError, InvalidInputError
 from .pose import Pose
-from .report import report_files, write_report
+from .report import design_report, report_files, write_report
 from .robot import Robot
 from .workspace import MAX_COORDINATE
 
@@ -1002,17 +1004,121 @@ def _opts_caspr(p: argparse.ArgumentParser) -> None:
     p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
 
 
+def _cmd_design(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    """Run a design study file: the designs ranked; the dataset to --out, a page to --report."""
+    spec = design_study.load_spec(args.spec)
+    if args.out is None and spec.out is not None:
+        args.out = spec.out
+    out = _out_path(args)
+    if args.report is not None and args.report.exists() and not args.report.is_dir():
+        raise InvalidInputError.of("--report", f"{args.report} exists and is not a directory")
+    ds = design_study.run_spec(spec)
+    params = [k for k in design_study.PARAMETERS if k in ds.data_vars]
+    ranked = list(spec.objectives)
+    shown = list(dict.fromkeys([*ranked, *(c.objective for c in spec.constraints)]))
+    order = [int(i) for i in np.argsort(ds["rank"].values, kind="stable")]
+    chosen = int(ds.attrs["chosen_design"])
+    rows = []
+    for i in order:
+        row: list[Any] = [int(ds["rank"].values[i]), i]
+        for k in params:
+            v = ds[k].values[i]
+            row.append(float(v) if k in design_study.CONTINUOUS and str(v) != "" else str(v))
+        row += [float(ds[k].values[i]) for k in shown]
+        row += [
+            "yes" if ds["meets_constraints"].values[i] else "no",
+            "*" if ds["pareto"].values[i] else "",
+            str(ds["status"].values[i]),
+        ]
+        rows.append(row)
+
+    def head(k: str) -> str:
+        unit = design_study.OBJECTIVE_UNITS.get(k, design_study.PARAMETER_UNITS.get(k, ""))
+        return f"{k} [{unit}]" if unit else k
+
+    headers = ["rank", "design", *map(head, params), *map(head, shown)]
+    headers += ["constraints", "Pareto", "status"]
+    n = int(ds.sizes["design"])
+    lines = [
+        f"{spec.name}: {n} designs of {spec.base.name} over {int(ds.sizes['pose'])} poses "
+        f"({ds.attrs['pose_set']}); constraints: {ds.attrs['constraints'] or 'none'}",
+        _table(headers, rows, ".5g"),
+    ]
+    if chosen >= 0:
+        values = ", ".join(f"{k} = {ds[k].values[chosen]}" for k in params) or "the base robot"
+        rule = (
+            "given by the study file"
+            if spec.chosen is not None
+            else f"the best {ranked[0]} among the Pareto designs"
+        )
+        lines.append(f"chosen design {chosen} ({values}): {rule}")
+    else:
+        lines.append("no design chosen: none meets every constraint with finite objectives")
+    data: dict[str, Any] = {
+        "study": spec.name,
+        "robot": spec.base.name,
+        "poses": int(ds.sizes["pose"]),
+        "objectives": ranked,
+        "constraints": [str(c) for c in spec.constraints],
+        "chosen_design": chosen,
+        "designs": [
+            {
+                "design": i,
+                "rank": int(ds["rank"].values[i]),
+                "parameters": {k: ds[k].values[i].item() for k in params},
+                "objectives": {k: float(ds[k].values[i]) for k in design_study.OBJECTIVES},
+                "meets_constraints": bool(ds["meets_constraints"].values[i]),
+                "pareto": bool(ds["pareto"].values[i]),
+                "status": str(ds["status"].values[i]),
+            }
+            for i in range(n)
+        ],
+        "out": None,
+        "report": None,
+    }
+    if out is not None:
+        table = out.suffix.lower() == ".csv"  # the table of the designs, one row each
+        written = ds[[k for k in ds.data_vars if ds[k].dims == ("design",)]] if table else ds
+        data["out"] = _write_out(written, out, args)
+        lines.append(f"wrote {data['out']}")
+    if args.report is not None:
+        page = design_report(
+            ds,
+            args.report,
+            command=["cdpr-fast", *getattr(args, "argv", ["design", args.spec])],
+            spec_toml=Path(args.spec).read_text(encoding="utf-8"),
+        )
+        data["report"] = str(page)
+        lines.append(f"wrote {page}")
+    return data, "\n".join(lines)
+
+
+def _opts_design(p: argparse.ArgumentParser) -> None:
+    p.add_argument("spec", help="the study file (TOML; docs/design.md#study-files)")
+    _opt_out(p)
+    p.add_argument(
+        "--report",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="also write the study's HTML report into DIR (Pareto front, objectives against a "
+        "parameter, the chosen design's workspace maps)",
+    )
+
+
 Tool = Callable[[argparse.Namespace], tuple[dict[str, Any], str]]
 
 TOOLS: dict[str, tuple[str, Tool]] = {
     "examples": ("list the robots bundled with the package (usable by name)", _cmd_examples),
     "caspr": ("import a CASPR model (XML) into a robot file, with the cable material", _cmd_caspr),
+    "design": ("run a design study file: designs ranked, Pareto set, chosen design", _cmd_design),
 }
 """Subcommands that take no robot and pose."""
 
 TOOL_OPTIONS: dict[str, Callable[[argparse.ArgumentParser], None]] = {
     "examples": _opts_examples,
     "caspr": _opts_caspr,
+    "design": _opts_design,
 }
 
 

@@ -397,7 +397,7 @@ def designs_dataset(base: Robot, results: Sequence[DesignResult], poses: ArrayLi
     )
     for key in sorted({k for r in items for k in r.parameters}):
         values = [r.parameters.get(key, "") for r in items]
-        unit = PARAMETER_UNITS.get(key, "")
+        unit = PARAMETER_UNITS.get(key) or "1"  # "1" for a name too, as datasets' text variables
         data[key] = ("design", np.array(values), {"units": unit, "long_name": f"parameter {key}"})
     for key in POSE_FIELDS:
         unit, long_name = _POSE_FIELD_META.get(key, ("1", "status of the pose (0 ok)"))
@@ -412,9 +412,13 @@ def designs_dataset(base: Robot, results: Sequence[DesignResult], poses: ArrayLi
         {"units": "m (x y z); rad (rx ry rz)", "long_name": "platform pose"},
     )
     coords = {
-        "design": np.arange(len(items)),
-        "pose": np.arange(pose_arr.shape[0]),
-        "component": np.array(COMPONENTS, dtype=str),
+        "design": ("design", np.arange(len(items)), {"units": "1", "long_name": "design number"}),
+        "pose": ("pose", np.arange(pose_arr.shape[0]), {"units": "1", "long_name": "pose number"}),
+        "component": (
+            "component",
+            np.array(COMPONENTS, dtype=str),
+            {"units": "1", "long_name": "platform degree of freedom"},
+        ),
     }
     attrs = {
         "title": f"cdpr_fast design study of robot {base.name}",
