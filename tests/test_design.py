@@ -558,3 +558,22 @@ def test_cli_bad_study_exits_2_naming_the_field(changes, field, tmp_path, capsys
     assert err.count("\n") == 1 and err.startswith("cdpr-fast design: error: ")
     assert f"{field}: " in err and str(spec) in err
     assert not (tmp_path / "x.nc").exists()
+
+
+def test_a_study_built_in_python_is_checked_like_a_file(cogiro):
+    spec = De.DesignSpec(
+        robot="cogiro",
+        base=cogiro,
+        poses=De.PoseSet(x=0.0, y=0.0, z=(1.5, 2.5, 2)),
+        levels={"diameter": [0.004, 0.006]},
+        constraints=["cable_mass <= 10"],
+    )
+    assert spec.levels == {"diameter": (0.004, 0.006)}
+    assert spec.constraints == (De.Constraint.parse("cable_mass <= 10"),)
+    assert De.parse_spec(spec.to_toml_string()) == spec
+    with pytest.raises(InvalidInputError) as info:
+        De.DesignSpec(robot="cogiro", base=cogiro, poses=spec.poses, levels={"diameter": 0.004})
+    assert info.value.field == "parameters.diameter"
+    with pytest.raises(InvalidInputError) as info:
+        De.DesignSpec(robot="cogiro", base=cogiro, poses=De.PoseSet(x=0.0, y=0.0))
+    assert info.value.field == "poses.z"

@@ -1065,14 +1065,15 @@ class DesignSpec:
             raise _invalid("poses", f"expected a PoseSet, got {type(self.poses).__name__}")
         if not isinstance(self.search, SearchOptions):
             raise _invalid("search", f"expected SearchOptions, got {type(self.search).__name__}")
+        levels = {}
         for key, values in self.levels.items():
             name = f"parameters.{key}"
             if key not in PARAMETERS:
                 raise _invalid(name, f"unknown parameter (expected one of {', '.join(PARAMETERS)})")
-            if not isinstance(values, tuple) or not values:
-                raise _invalid(name, f"expected at least one level, got {values!r}")
-            for v in values:
-                _level(name, key, v)
+            if isinstance(values, str) or not isinstance(values, Sequence) or not values:
+                raise _invalid(name, f"expected a sequence of at least one level, got {values!r}")
+            levels[key] = tuple(_level(name, key, v) for v in values)
+        object.__setattr__(self, "levels", levels)
         for key, (lo, hi) in self.bounds.items():
             name = f"parameters.{key}"
             if key not in CONTINUOUS:
