@@ -111,9 +111,9 @@ CONTINUOUS = ("diameter", "exit_scale", "tension_max")
 """The parameters that take any value in a range (searched by :func:`optimize`)."""
 
 CHOSEN_RULE = (
-    "the design given by `chosen`; otherwise, among the Pareto designs (those meeting every "
-    "constraint and dominated by no other), the best in the first objective, ties broken by "
-    "the next objectives and then by the lower design number"
+    "the design given by the study file's chosen key; otherwise, among the Pareto designs "
+    "(those meeting every constraint and dominated by no other), the best in the first "
+    "objective, ties broken by the next objectives and then by the lower design number"
 )
 """How :func:`choose_design` (and :func:`rank_designs`) picks the chosen design."""
 
