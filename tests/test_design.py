@@ -74,6 +74,33 @@ def test_design_robot_applies_the_parameters(cogiro):
         De.design_robot(cogiro, material="wood")
 
 
+def test_frame_height_and_attachment_layout(cogiro):
+    """``exit_height`` lifts every exit point after the scale; ``attachment_scale`` scales the
+    attachment points about their centroid in the platform frame, exit points untouched."""
+    r = De.design_robot(cogiro, exit_scale=0.8, exit_height=-0.25, attachment_scale=1.5)
+    centre = cogiro.exit_points.mean(axis=0)
+    expected = centre + 0.8 * (cogiro.exit_points - centre) + np.array([0.0, 0.0, -0.25])
+    np.testing.assert_allclose(r.exit_points, expected, rtol=0, atol=1e-15)
+    b0 = np.array([c.attachment for c in cogiro.cables])
+    b1 = np.array([c.attachment for c in r.cables])
+    mid = b0.mean(axis=0)
+    np.testing.assert_allclose(b1, mid + 1.5 * (b0 - mid), rtol=0, atol=1e-15)
+    # A larger attachment layout changes the statics (a check that it reaches the model).
+    home = np.r_[cogiro.home_pose.position, 0.0, 0.0, 0.0]
+    from cdpr_fast import statics as S
+
+    t0 = S.inverse_statics(De.design_robot(cogiro, attachment_scale=1.0), home).tensions
+    t1 = S.inverse_statics(De.design_robot(cogiro, attachment_scale=1.5), home).tensions
+    assert np.max(np.abs(t1 - t0)) > 1e-3 * np.max(t0)
+    for key, bad in (
+        ("attachment_scale", 0.0),
+        ("attachment_scale", np.nan),
+        ("exit_height", np.inf),
+    ):
+        with pytest.raises(InvalidInputError, match=key):
+            De.design_robot(cogiro, **{key: bad})
+
+
 def test_pareto_set_is_non_dominated_and_holds_the_extremes(local):
     """Over the 6 designs: frequency up and mass down conflict (thicker = stiffer, heavier)."""
     _, ds = local

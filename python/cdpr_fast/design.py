@@ -74,10 +74,18 @@ MATERIALS: dict[str, tuple[float, float]] = {
 metallic (or fibre) cross-section ``π d²/4``. Steel wire rope: about half the modulus of steel
 (the lay); fibre ropes: manufacturers' typical values."""
 
-PARAMETERS = ("diameter", "material", "exit_scale", "tension_max")
+PARAMETERS = (
+    "diameter",
+    "material",
+    "exit_scale",
+    "exit_height",
+    "attachment_scale",
+    "tension_max",
+)
 """Design parameters: cable diameter [m] (with ``material``: EA and ρ of every cable), material
-(a key of :data:`MATERIALS`), scale of the exit points about their centroid [-], upper tension
-bound of every cable [N]."""
+(a key of :data:`MATERIALS`), scale of the exit points about their centroid [-], vertical
+offset of the exit points [m], scale of the platform attachment points about their centroid
+[-], upper tension bound of every cable [N]."""
 
 OBJECTIVES: dict[str, str] = {
     "worst_platform_frequency": "max",
@@ -103,11 +111,13 @@ PARAMETER_UNITS: dict[str, str] = {
     "diameter": "m",
     "material": "",
     "exit_scale": "1",
+    "exit_height": "m",
+    "attachment_scale": "1",
     "tension_max": "N",
 }
 """The unit of each design parameter (``""``: a name)."""
 
-CONTINUOUS = ("diameter", "exit_scale", "tension_max")
+CONTINUOUS = ("diameter", "exit_scale", "exit_height", "attachment_scale", "tension_max")
 """The parameters that take any value in a range (searched by :func:`optimize`)."""
 
 CHOSEN_RULE = (
@@ -135,7 +145,10 @@ def design_robot(base: Robot, **parameters: Any) -> Robot:
         Any of :data:`PARAMETERS`: ``diameter`` [m] > 0 (EA = E π d²/4, ρ = density π d²/4,
         with ``material``, default ``"steel"``); ``material`` alone keeps the base's cable
         areas implied by its EA and the steel modulus; ``exit_scale`` > 0 scales the exit
-        points about their centroid; ``tension_max`` [N].
+        points about their centroid; ``exit_height`` [m] moves every exit point vertically
+        (after the scale); ``attachment_scale`` > 0 scales the platform attachment points
+        about their centroid in the platform frame (the attachment layout); ``tension_max``
+        [N].
 
     Returns
     -------
@@ -174,6 +187,19 @@ def design_robot(base: Robot, **parameters: Any) -> Robot:
             raise _invalid("exit_scale", f"expected a finite number > 0, got {s!r}")
         centre = base.exit_points.mean(axis=0)
         cables = [c.replace(exit_point=centre + s * (c.exit_point - centre)) for c in cables]
+    if "exit_height" in parameters:
+        dz = float(parameters["exit_height"])
+        if not math.isfinite(dz):
+            raise _invalid("exit_height", f"expected a finite number [m], got {dz!r}")
+        lift = np.array([0.0, 0.0, dz])
+        cables = [c.replace(exit_point=c.exit_point + lift) for c in cables]
+    if "attachment_scale" in parameters:
+        s = float(parameters["attachment_scale"])
+        if not (math.isfinite(s) and s > 0):
+            raise _invalid("attachment_scale", f"expected a finite number > 0, got {s!r}")
+        points = np.array([c.attachment for c in cables])
+        middle = points.mean(axis=0)
+        cables = [c.replace(attachment=middle + s * (c.attachment - middle)) for c in cables]
     if "tension_max" in parameters:
         t = float(parameters["tension_max"])
         cables = [c.replace(tension_max=t) for c in cables]
@@ -733,7 +759,7 @@ def optimize(
     ----------
     base : Robot
     bounds : mapping of str to (lo, hi)
-        Continuous parameters (``diameter``, ``exit_scale``, ``tension_max``).
+        Continuous parameters (:data:`CONTINUOUS`).
     poses : array_like, shape (N, 6)
     objectives : sequence of str
         Keys of :data:`OBJECTIVES`.
