@@ -66,11 +66,13 @@ sweep
 
 design
     A design study of CoGiRo (docs/design.md#checks-and-speed): 100 designs (5 cable diameters
-    x 2 materials x 5 exit-point scales x 2 tension bounds) x 500 poses (10x10x5 over x ±3 m,
-    y ±2 m, z 1.2-2.8 m), each with its first platform frequency and pose error
+    2.5-5 mm x 2 materials x 5 exit-point scales x 2 tension bounds) x 500 poses (10x10x5
+    over x ±3 m, y ±2 m, z 1.2-2.8 m), each with its first platform frequency and pose error
     (``design.sweep_designs``): locally (designs in turn, each sweep on both cores) and on a
     2-worker ``distributed.LocalCluster`` (one design per task, one thread each), the two
-    datasets compared. One run each (the whole study is the unit; about a minute).
+    datasets compared. One run each (the whole study is the unit; about a minute); then one
+    design with 12 mm steel cables alone, for the cost's growth with the cable modes below the
+    first platform mode.
 identification
     One identification of EA and the loss factor of CoGiRo from 10 measured natural
     frequencies and damping ratios at 4 poses (docs/identification.md#checks-and-speed):
@@ -1357,12 +1359,16 @@ def bench_sweep(cfg: Config) -> SectionResult:
 DESIGN_GRID = {"x": (-3.0, 3.0, 10), "y": (-2.0, 2.0, 10), "z": (1.2, 2.8, 5)}
 """The CoGiRo poses of the design section (10×10×5, docs/design.md#checks-and-speed)."""
 DESIGN_LEVELS: dict[str, list[Any]] = {
-    "diameter": [0.004, 0.006, 0.008, 0.010, 0.012],
+    "diameter": [0.0025, 0.003, 0.0035, 0.004, 0.005],
     "material": ["steel", "dyneema"],
     "exit_scale": [0.9, 0.95, 1.0, 1.05, 1.1],
-    "tension_max": [2.0e4, 4.0e4],
+    "tension_max": [3000.0, 5000.0],
 }
-"""The 100 designs of the design section (full factorial)."""
+"""The 100 designs of the design section (full factorial) around CoGiRo's own cable (a 4 mm
+steel wire rope of 3.2 mm metallic diameter, 5 kN bound)."""
+HEAVY_DESIGN = {"diameter": 0.012, "material": "steel"}
+"""A design far outside that space (14× the cable's area): hundreds of cable modes below its
+first platform mode, timed alone for the cost's growth with them."""
 
 
 def _same_dataset(a: Any, b: Any) -> bool:
@@ -1428,7 +1434,7 @@ def bench_design(cfg: Config) -> SectionResult:
             ) as cluster,
             Client(cluster) as client,
         ):
-            run(client)  # workers import the package and warm up
+            design.sweep_designs(robot, designs[:2], poses[:20], client=client)  # warm-up
             t0 = time.perf_counter()
             remote = run(client)
             t_dask = time.perf_counter() - t0
@@ -1445,6 +1451,23 @@ def bench_design(cfg: Config) -> SectionResult:
             f"2-worker LocalCluster {t_dask:.1f} s: speed-up {t_local / t_dask:.2f}x over the "
             "local run (which already runs each sweep's Rust work on both cores)"
         )
+    t0 = time.perf_counter()
+    heavy = design.evaluate(robot, HEAVY_DESIGN, poses)
+    t_heavy = time.perf_counter() - t0
+    rows.append(
+        Row(
+            method=f"design.evaluate {HEAVY_DESIGN}".replace("'", ""),
+            solves=poses.shape[0],
+            seconds=t_heavy,
+            note=f"median first platform frequency "
+            f"{heavy.objectives['median_platform_frequency']:.1f} Hz",
+        )
+    )
+    notes.append(
+        f"cost per design grows with the cable modes below the first platform mode: the "
+        f"12 mm steel design takes {t_heavy:.1f} s ({t_heavy / (t_local / len(designs)):.0f}x "
+        "the mean design above)"
+    )
     ok = np.asarray(local["status"]) == "ok"
     f = np.asarray(local["worst_platform_frequency"])[ok]
     notes.append(

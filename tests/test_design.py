@@ -150,8 +150,13 @@ def test_dask_equals_local(cogiro, poses, local):
             distributed.Client(cluster) as client,
         ):
             remote = De.sweep_designs(cogiro, designs, poses, client=client)
+            # A second study on the same client: the same robot scattered again must not
+            # release the first one's data under it (it did with content-hashed keys).
+            again = De.sweep_designs(cogiro, designs[:2], poses, client=client)
     for key in ds.data_vars:
         np.testing.assert_array_equal(remote[key].values, ds[key].values, err_msg=key)
+    for key in ("worst_platform_frequency", "status"):
+        np.testing.assert_array_equal(again[key].values, ds[key].values[:2], err_msg=key)
 
 
 def test_failed_design_has_a_status(cogiro, poses):

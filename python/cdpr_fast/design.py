@@ -362,7 +362,9 @@ def sweep_designs(
     if client is None:
         results = [evaluate(base, d, pose_arr, load=load) for d in items]
     else:
-        base_f, poses_f = client.scatter([base, pose_arr], broadcast=True)
+        # Under keys of their own: a second study on the same client would otherwise reuse
+        # (and release under the other) the first one's scattered robot.
+        base_f, poses_f = client.scatter([base, pose_arr], broadcast=True, hash=False)
         futures = [
             client.submit(evaluate, base_f, d, poses_f, load=load, parallel=False, pure=False)
             for d in items
