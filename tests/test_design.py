@@ -284,6 +284,15 @@ BAD_SPECS = [
         {"parameters.diameter": {"min": 0.003, "max": 0.01}, "search": {"colour": 1}},
         "search.colour",
     ),
+    (
+        {"parameters.diameter": {"min": 0.003, "max": 0.01}, "search": {"method": "grid"}},
+        "search.method",
+    ),
+    (
+        {"parameters.diameter": {"min": 0.003, "max": 0.01}, "search": {"samples": 0}},
+        "search.samples",
+    ),
+    ({"parameters.exit_scale": {"min": -1.0, "max": 1.1}}, "parameters.exit_scale.min"),
     ({"objectives": ["speed"]}, "objectives"),
     ({"objectives": []}, "objectives"),
     ({"objectives": ["cable_mass", "cable_mass"]}, "objectives"),
@@ -609,3 +618,47 @@ def test_a_study_built_in_python_is_checked_like_a_file(cogiro):
     with pytest.raises(InvalidInputError) as info:
         De.DesignSpec(robot="cogiro", base=cogiro, poses=De.PoseSet(x=0.0, y=0.0))
     assert info.value.field == "poses.z"
+
+
+def test_sampled_designs_are_a_latin_hypercube():
+    """Every one of the n equal strata of every range holds exactly one design; the seed
+    repeats the sample; held parameters are merged into each design."""
+    bounds = {"diameter": (0.003, 0.005), "exit_height": (-0.5, 0.25)}
+    designs = De.sampled_designs(bounds, 8, seed=4, fixed={"material": "dyneema"})
+    assert len(designs) == 8 and all(d["material"] == "dyneema" for d in designs)
+    for key, (lo, hi) in bounds.items():
+        v = np.array([d[key] for d in designs])
+        assert np.all((v >= lo) & (v <= hi)), key
+        strata = np.floor((v - lo) / (hi - lo) * 8).astype(int)
+        assert sorted(strata) == list(range(8)), (key, strata)
+    assert De.sampled_designs(bounds, 8, seed=4, fixed={"material": "dyneema"}) == designs
+    assert De.sampled_designs(bounds, 8, seed=5) != [{k: d[k] for k in bounds} for d in designs]
+    with pytest.raises(InvalidInputError, match="material"):
+        De.sampled_designs({"material": (0.0, 1.0)}, 3)
+    with pytest.raises(InvalidInputError, match="samples"):
+        De.sampled_designs(bounds, 0)
+    with pytest.raises(InvalidInputError, match="diameter"):
+        De.sampled_designs({"diameter": (0.005, 0.003)}, 3)
+
+
+def test_sampled_study_equals_the_sweep_of_its_sample(tmp_path):
+    """A study with ranges and method "sample": the Latin hypercube per level, swept."""
+    text = _spec_text(
+        **{
+            "parameters.diameter": {"min": 0.003, "max": 0.005},
+            "parameters.exit_height": {"min": -0.3, "max": 0.0},
+            "parameters.material": ["steel", "dyneema"],
+            "search": {"method": "sample", "samples": 2, "seed": 7},
+        }
+    )
+    spec = De.parse_spec(text, base_dir=tmp_path)
+    assert spec.search.method == "sample" and De.parse_spec(spec.to_toml_string()) == spec
+    ds = De.run_spec(spec)
+    designs = De.sampled_designs(spec.bounds, 2, seed=7, fixed={"material": "steel"})
+    designs += De.sampled_designs(spec.bounds, 2, seed=8, fixed={"material": "dyneema"})
+    assert ds.sizes["design"] == 4
+    np.testing.assert_array_equal(ds["diameter"].values, [d["diameter"] for d in designs])
+    np.testing.assert_array_equal(ds["material"].values, [d["material"] for d in designs])
+    direct = De.sweep_designs(spec.base, designs, spec.poses.poses(spec.base))
+    for key in De.OBJECTIVES:
+        np.testing.assert_array_equal(ds[key].values, direct[key].values, err_msg=key)

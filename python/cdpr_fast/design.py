@@ -60,6 +60,7 @@ __all__ = [
     "parse_spec",
     "rank_designs",
     "run_spec",
+    "sampled_designs",
     "sweep_designs",
 ]
 
@@ -204,6 +205,54 @@ def design_robot(base: Robot, **parameters: Any) -> Robot:
         t = float(parameters["tension_max"])
         cables = [c.replace(tension_max=t) for c in cables]
     return base.with_cables(cables)
+
+
+def sampled_designs(
+    bounds: Mapping[str, tuple[float, float]],
+    n: int,
+    *,
+    seed: int = 0,
+    fixed: Mapping[str, Any] | None = None,
+) -> list[dict[str, Any]]:
+    """``n`` designs spread over parameter ranges by a Latin hypercube.
+
+    SciPy's ``stats.qmc.LatinHypercube`` (McKay, Beckman & Conover 1979): each range cut into
+    ``n`` equal strata, every stratum of every parameter sampled once.
+
+    Parameters
+    ----------
+    bounds : mapping of str to (lo, hi)
+        Continuous parameters (:data:`CONTINUOUS`) and their ranges, lo < hi.
+    n : int
+        Designs (>= 1).
+    seed : int, optional
+        Seed of the sample (the same seed, the same designs).
+    fixed : mapping, optional
+        Parameters held in every design (e.g. ``{"material": "dyneema"}``).
+
+    Returns
+    -------
+    list of dict
+        The designs, ``fixed`` merged into each.
+    """
+    from scipy.stats import qmc
+
+    count = _integer("samples", n, minimum=1)
+    names = list(bounds)
+    if not names:
+        raise _invalid("bounds", "expected at least one parameter range")
+    lo = np.empty(len(names))
+    hi = np.empty(len(names))
+    for i, key in enumerate(names):
+        if key not in CONTINUOUS:
+            raise _invalid(key, f"a range needs a continuous parameter ({', '.join(CONTINUOUS)})")
+        lo[i], hi[i] = (_number(key, v) for v in bounds[key])
+        if not lo[i] < hi[i]:
+            raise _invalid(key, f"expected min < max, got {bounds[key]!r}")
+    unit = qmc.LatinHypercube(d=len(names), seed=int(seed)).random(count)
+    points = qmc.scale(unit, lo, hi)
+    held = dict(fixed or {})
+    return [{**held, **{k: float(v) for k, v in zip(names, row, strict=True)}} for row in points]
 
 
 def full_factorial(levels: Mapping[str, Sequence[Any]]) -> list[dict[str, Any]]:
@@ -850,7 +899,8 @@ SPEC_KEYS = (
 POSE_KEYS = ("x", "y", "z", "rotation", "keep", "csv")
 """The keys of a study file's ``[poses]`` table."""
 
-SEARCH_KEYS = ("population", "generations", "seed")
+SEARCH_KEYS = ("method", "population", "generations", "samples", "seed")
+SEARCH_METHODS = ("nsga2", "sample")
 """The keys of a study file's ``[search]`` table."""
 
 KEEP = ("all", "feasible")
@@ -984,24 +1034,37 @@ class PoseSet:
 
 @dataclass(frozen=True, kw_only=True)
 class SearchOptions:
-    """NSGA-II settings of a study with parameter ranges (:func:`optimize`).
+    """How a study with parameter ranges explores them.
 
     Attributes
     ----------
+    method : {"nsga2", "sample"}
+        ``"nsga2"``: the multi-objective search of :func:`optimize`; ``"sample"``: a Latin
+        hypercube of ``samples`` designs over the ranges (:func:`sampled_designs`), swept like a
+        full factorial (Dask-parallel with ``client=``).
     population : int
         Designs per generation (>= 2).
     generations : int
         Generations (>= 1); ``population × generations`` designs are evaluated per
         combination of the discrete levels.
+    samples : int
+        Designs of a sampled study per combination of the discrete levels (>= 1).
     seed : int
         Random seed (results repeat with it).
     """
 
+    method: str = "nsga2"
     population: int = 12
     generations: int = 5
+    samples: int = 20
     seed: int = 0
 
     def __post_init__(self) -> None:
+        if self.method not in SEARCH_METHODS:
+            raise _invalid(
+                "search.method", f"expected one of {', '.join(SEARCH_METHODS)}, got {self.method!r}"
+            )
+        _integer("search.samples", self.samples, minimum=1)
         _integer("search.population", self.population, minimum=2)
         _integer("search.generations", self.generations, minimum=1)
         _integer("search.seed", self.seed, minimum=0)
@@ -1110,7 +1173,9 @@ class DesignSpec:
                 )
             if key in self.levels:
                 raise _invalid(name, "given both as levels and as a range")
-            if not (_number(name, lo, positive=True) < _number(name, hi, positive=True)):
+            signed = key == "exit_height"
+            lo_v = _number(name, lo, positive=not signed)
+            if not lo_v < _number(name, hi, positive=not signed):
                 raise _invalid(name, f"expected min < max, got min = {lo!r}, max = {hi!r}")
         object.__setattr__(self, "objectives", _check_objectives(self.objectives))
         object.__setattr__(self, "constraints", as_constraints(self.constraints))
@@ -1160,8 +1225,10 @@ class DesignSpec:
         if self.bounds:
             s = self.search
             out["search"] = {
+                "method": s.method,
                 "population": s.population,
                 "generations": s.generations,
+                "samples": s.samples,
                 "seed": s.seed,
             }
         return out
@@ -1279,9 +1346,10 @@ def _spec_from_dict(data: Mapping[str, Any], base_dir: Path, source: str) -> Des
             _unknown(name, value, ("min", "max"))
             if "min" not in value or "max" not in value:
                 raise _invalid(name, "a range needs min and max")
+            signed = key == "exit_height"  # an offset [m]: either sign
             bounds[key] = (
-                _number(f"{name}.min", value["min"], positive=True),
-                _number(f"{name}.max", value["max"], positive=True),
+                _number(f"{name}.min", value["min"], positive=not signed),
+                _number(f"{name}.max", value["max"], positive=not signed),
             )
         else:
             values = value if isinstance(value, list) else [value]
@@ -1347,6 +1415,15 @@ def run_spec(spec: DesignSpec, *, client: Any = None) -> Any:
     poses = spec.poses.poses(spec.base)
     if not spec.bounds:
         ds = sweep_designs(spec.base, spec.designs(), poses, load=spec.load, client=client)
+    elif spec.search.method == "sample":
+        designs = [
+            d
+            for k, combo in enumerate(spec.designs())
+            for d in sampled_designs(
+                spec.bounds, spec.search.samples, seed=spec.search.seed + k, fixed=combo
+            )
+        ]
+        ds = sweep_designs(spec.base, designs, poses, load=spec.load, client=client)
     else:
         results: list[DesignResult] = []
         for combo in spec.designs():
