@@ -662,3 +662,19 @@ def test_sampled_study_equals_the_sweep_of_its_sample(tmp_path):
     direct = De.sweep_designs(spec.base, designs, spec.poses.poses(spec.base))
     for key in De.OBJECTIVES:
         np.testing.assert_array_equal(ds[key].values, direct[key].values, err_msg=key)
+
+
+def test_feasible_volume_is_the_solved_positions_times_the_grid_cell(local, poses):
+    """3×3×2 grid over 4 m × 4 m × 1 m: cells of 2 × 2 × 1 m³; a feasible subset keeps them;
+    a flat or an irregular set of positions has no volume."""
+    _, ds = local
+    assert De.grid_cell_volume(poses) == pytest.approx(4.0, rel=1e-12)
+    assert De.grid_cell_volume(poses[1:]) == pytest.approx(4.0, rel=1e-12)  # a subset
+    for i in range(ds.sizes["design"]):
+        ok = ds.pose_status.values[i] == 0
+        assert float(ds.feasible_volume[i]) == pytest.approx(4.0 * ok.sum(), rel=1e-12)
+    flat = poses[poses[:, 2] == poses[0, 2]]
+    assert np.isnan(De.grid_cell_volume(flat))
+    odd = poses.copy()
+    odd[0, 0] += 0.3
+    assert np.isnan(De.grid_cell_volume(odd))

@@ -54,6 +54,7 @@ __all__ = [
     "designs_dataset",
     "evaluate",
     "full_factorial",
+    "grid_cell_volume",
     "load_spec",
     "optimize",
     "pareto_mask",
@@ -93,6 +94,7 @@ OBJECTIVES: dict[str, str] = {
     "median_platform_frequency": "max",
     "worst_pose_error": "min",
     "feasible_fraction": "max",
+    "feasible_volume": "max",
     "peak_tension_ratio": "min",
     "cable_mass": "min",
 }
@@ -103,6 +105,7 @@ OBJECTIVE_UNITS: dict[str, str] = {
     "median_platform_frequency": "Hz",
     "worst_pose_error": "m",
     "feasible_fraction": "1",
+    "feasible_volume": "m3",
     "peak_tension_ratio": "1",
     "cable_mass": "kg",
 }
@@ -276,8 +279,39 @@ def full_factorial(levels: Mapping[str, Sequence[Any]]) -> list[dict[str, Any]]:
     return designs
 
 
+def grid_cell_volume(poses: ArrayLike) -> float:
+    """Volume [m³] each position of a regular grid of poses stands for, NaN if there is none.
+
+    The positions must lie on a grid with the same spacing along each axis (a grid with some
+    points left out, as a feasible subset, is one) and span all three axes: the cell is the
+    product of the three spacings. Orientations are ignored; a position held at several
+    orientations counts once in :func:`evaluate`'s ``feasible_volume``.
+
+    Parameters
+    ----------
+    poses : array_like, shape (N, 6)
+
+    Returns
+    -------
+    float
+    """
+    pos = np.asarray(poses, dtype=float).reshape(-1, 6)[:, :3]
+    cell = 1.0
+    for axis in range(3):
+        u = np.unique(pos[:, axis])
+        if u.size < 2:
+            return math.nan
+        steps = np.diff(u)
+        h = float(steps.min())
+        # Every gap a whole number of steps (to rounding of the grid's linspace).
+        if not np.allclose(steps / h, np.round(steps / h), rtol=0, atol=1e-6):
+            return math.nan
+        cell *= h
+    return cell
+
+
 def _objectives(
-    robot: Robot, data: Mapping[str, FloatArray], status: NDArray[Any]
+    robot: Robot, data: Mapping[str, FloatArray], status: NDArray[Any], cell: float = math.nan
 ) -> dict[str, float]:
     ok = status == 0
     f = np.asarray(data["first_platform_frequency_dsm"])[ok]
@@ -291,6 +325,9 @@ def _objectives(
         "median_platform_frequency": float(np.median(f)) if f.size else math.nan,
         "worst_pose_error": float(np.max(err)) if err.size else math.nan,
         "feasible_fraction": float(np.mean(ok)) if ok.size else math.nan,
+        "feasible_volume": cell * float(np.unique(data["_positions"][ok], axis=0).shape[0])
+        if ok.size
+        else math.nan,
         "peak_tension_ratio": float(np.max(ratio)) if ratio.size else math.nan,
         "cable_mass": (
             float(np.sum(robot.linear_density * np.max(lengths, axis=0)))
@@ -372,7 +409,10 @@ def evaluate(
         "pose_error_catenary": np.asarray(res.data["pose_error_catenary"]),
         "status": np.asarray(res.status, dtype=float),
     }
-    return DesignResult(params, _objectives(robot, res.data, res.status), per_pose, "ok")
+    pose_arr = np.asarray(poses, dtype=float).reshape(-1, 6)
+    data = {**res.data, "_positions": pose_arr[:, :3]}
+    objectives = _objectives(robot, data, res.status, grid_cell_volume(pose_arr))
+    return DesignResult(params, objectives, per_pose, "ok")
 
 
 def sweep_designs(
