@@ -448,6 +448,30 @@ impl RobotDsm {
 
     /// Wittrick–Williams parts at `omega`: `(Σ J0ᵢ, s{K_R})`; their sum is the number of
     /// natural frequencies below `omega`.
+    ///
+    /// ```
+    /// use cdpr_core::dsm::RobotDsm;
+    /// use cdpr_core::robot::{examples::r8, Pose};
+    /// use cdpr_core::state::{Load, Model};
+    /// use cdpr_core::statics::{inverse, StaticsOptions};
+    /// use nalgebra::Vector3;
+    /// let robot = r8(0.1);
+    /// let pose = Pose::new(Vector3::new(0.0, 0.0, 1.0), Vector3::zeros())?;
+    /// let opts = StaticsOptions::default();
+    /// let st = inverse(&robot, &pose, Model::Catenary, &Load::default(), &opts)?;
+    /// let dsm = RobotDsm::new(&robot, &st)?;
+    /// // A stable equilibrium: no mode below zero frequency.
+    /// assert_eq!(dsm.count(0.0), (0, 0));
+    /// // The count never decreases with the frequency, and reaches the cables' modes.
+    /// let n = |w: f64| {
+    ///     let (j0, s) = dsm.count(w);
+    ///     j0 + s
+    /// };
+    /// let counts: Vec<u64> = (1..200).map(|k| n(2.0 * f64::from(k))).collect();
+    /// assert!(counts.windows(2).all(|w| w[0] <= w[1]));
+    /// assert!(dsm.count(400.0).0 > 0);
+    /// # Ok::<(), cdpr_core::CdprError>(())
+    /// ```
     #[must_use]
     pub fn count(&self, omega: f64) -> (u64, u64) {
         (self.j0(omega), negative_count(&self.matrix(omega)))

@@ -273,6 +273,26 @@ pub struct Sweep {
 
 /// Sweep `poses` (`(n, 6)` flat, `[x, y, z, rx, ry, rz]`).
 ///
+/// ```
+/// use cdpr_core::robot::examples::r8;
+/// use cdpr_core::workspace::{sweep, SweepOptions};
+/// let robot = r8(0.1);
+/// // A reachable pose, and one above the exit points (z = 3 m) that no cable can hold.
+/// let poses = [0.2, -0.1, 1.2, 0.0, 0.0, 0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 0.0];
+/// let s = sweep(&robot, &poses, &SweepOptions::default(), true)?;
+/// let c = &s.columns;
+/// assert_eq!((c.n, c.m), (2, 8));
+/// // The first pose is solved, its tensions within the bounds and its DSM kept; the second
+/// // has a non-zero status, NaN outputs and a message, and no DSM.
+/// assert_eq!(c.status[0], 0);
+/// assert!(c.tensions[..8].iter().all(|&t| t >= 1.0 - 1e-9 && t.is_finite()));
+/// assert!(c.first_omega_sag_static[0] > 0.0 && s.dsms[0].is_some());
+/// assert_ne!(c.status[1], 0);
+/// assert!(c.tensions[8..].iter().all(|t| t.is_nan()) && !c.messages[1].is_empty());
+/// assert!(s.dsms[1].is_none());
+/// # Ok::<(), cdpr_core::CdprError>(())
+/// ```
+///
 /// # Errors
 /// [`CdprError::InvalidInput`] when `poses` is not `(n, 6)`; per-pose failures are statuses.
 pub fn sweep(
