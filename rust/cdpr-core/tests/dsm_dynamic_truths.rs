@@ -292,3 +292,125 @@ fn batched_matrices_and_counts_are_the_per_frequency_ones() {
     let (j0, _) = dsm.count(200.0);
     assert!(j0 > 0);
 }
+
+/// R8 at (0.2, −0.1, 1.2) with cables of density `rho` [kg/m] (0: massless, straight).
+fn r8_model(rho: f64, elements: Option<usize>) -> (DsmModel, f64) {
+    let robot = cdpr_core::robot::examples::r8(rho);
+    let pose = Pose::from_slice("pose", &[0.2, -0.1, 1.2, 0.0, 0.0, 0.0]).unwrap();
+    let st = inverse(
+        &robot,
+        &pose,
+        Model::Catenary,
+        &Load::default(),
+        &StaticsOptions::default(),
+    )
+    .unwrap();
+    (
+        DsmModel::new(&robot, &st, elements).unwrap(),
+        robot.platform().mass,
+    )
+}
+
+#[test]
+fn massless_cables_make_the_robot_dsm_k_minus_omega_squared_m() {
+    // Without cable mass every cable entry is frequency-independent (ω̄ = 0), so
+    // K_R(ω) = K_R(0) − ω² M_p exactly: the assembly's inertia term, independent of the cables.
+    let (model, mass) = r8_model(0.0, None);
+    let dsm = &model.dsm;
+    let dof = dsm.dof();
+    let m = DMatrix::from_row_slice(dof, dof, &model.mass_matrix());
+    assert_eq!(m, dsm.mass);
+    // The platform's translational inertia is its mass (the reference point is the origin of
+    // the platform frame; the cross terms carry the centre of mass offset).
+    for i in 0..3 {
+        for j in 0..3 {
+            let want = if i == j { mass } else { 0.0 };
+            assert!(
+                (m[(i, j)] - want).abs() <= 1e-12 * mass,
+                "M[{i},{j}] = {}",
+                m[(i, j)]
+            );
+        }
+    }
+    let k0 = dsm.matrix(0.0);
+    for omega in [0.5, 7.0, 40.0] {
+        let diff = dsm.matrix(omega) - &k0 + &m * (omega * omega);
+        // Rounding: a few ε of the larger term at most (measured 2.5e-18 of it).
+        assert!(diff.norm() <= 1e-15 * k0.norm().max(omega * omega * m.norm()));
+    }
+}
+
+#[test]
+fn batched_eigenvalues_blocks_and_parameters_are_the_cables_and_matrices() {
+    let (model, _) = r8_model(0.1, Some(24));
+    let dsm = &model.dsm;
+    let dof = dsm.dof();
+    let omegas = [0.5, 9.0, 25.0];
+    // The index-th smallest eigenvalue of K_R, against nalgebra's symmetric eigensolver.
+    for index in 0..dof {
+        let idx = vec![i64::try_from(index).unwrap(); omegas.len()];
+        let got = model.eigenvalues(&omegas, &idx, false, false).unwrap();
+        for (k, &omega) in omegas.iter().enumerate() {
+            let m = dsm.matrix(omega);
+            let mut ev: Vec<f64> = ((&m + m.transpose()) * 0.5)
+                .symmetric_eigenvalues()
+                .iter()
+                .copied()
+                .collect();
+            ev.sort_by(f64::total_cmp);
+            // The same nalgebra eigensolver (measured: exact); 1e-13 of the largest eigenvalue
+            // leaves room for a different reduction order only.
+            assert!(
+                (got[k] - ev[index]).abs()
+                    <= 1e-13 * ev.iter().map(|v| v.abs()).fold(0.0, f64::max),
+                "eigenvalue {index} at {omega}: {} vs {}",
+                got[k],
+                ev[index]
+            );
+        }
+    }
+    assert!(model.eigenvalues(&omegas, &[0, 0], false, false).is_err()); // lengths differ
+                                                                         // Cable blocks: each cable's world-frame DSM, and the FE chains' when asked.
+    let m_cables = dsm.cables.len();
+    let blocks = model.cable_blocks(&omegas, false).unwrap();
+    let fe_blocks = model.cable_blocks(&omegas, true).unwrap();
+    assert_eq!(blocks.len(), omegas.len() * m_cables * 9);
+    let fe = model.fe.as_ref().unwrap();
+    assert_eq!(fe.len(), m_cables);
+    for (k, &omega) in omegas.iter().enumerate() {
+        for (i, c) in dsm.cables.iter().enumerate() {
+            let base = (k * m_cables + i) * 9;
+            let want = c.world(&c.local(omega));
+            let want_fe = fe[i].condensed(omega).0;
+            for r in 0..3 {
+                for s in 0..3 {
+                    assert_eq!(blocks[base + 3 * r + s], want[(r, s)]);
+                    assert_eq!(fe_blocks[base + 3 * r + s], want_fe[(r, s)]);
+                }
+            }
+        }
+    }
+    // Per-cable parameters, and the chord frame row-major.
+    let p = model.cable_parameters();
+    for (i, c) in dsm.cables.iter().enumerate() {
+        assert_eq!(
+            (
+                p.lambda2[i],
+                p.tension[i],
+                p.chord[i],
+                p.effective_length[i]
+            ),
+            (c.lambda2, c.tension, c.l, c.le)
+        );
+        assert_eq!(p.axial_frequency[i], c.axial_frequency());
+        for r in 0..3 {
+            for s in 0..3 {
+                assert_eq!(p.frame[9 * i + 3 * r + s], c.frame[(r, s)]);
+            }
+        }
+    }
+    // Without FE chains, an FE request names `elements`.
+    let (plain, _) = r8_model(0.1, None);
+    let err = plain.counts(&omegas, true, false).unwrap_err();
+    assert!(err.to_string().contains("elements"), "{err}");
+}
