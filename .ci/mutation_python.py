@@ -1,6 +1,6 @@
 """Mutation testing of the Python physics modules with mutmut 3 (run by hand, not in CI).
 
-``python .ci/mutation_python.py [--modules pose,statics,...] [--work DIR] [--children N]``
+``python .ci/mutation_python.py [--modules pose,statics,...] [--only PATTERN] [--work DIR]``
 
 mutmut imports the mutated code from ``./``, ``src/`` or ``source/`` only, and this project
 keeps its package in ``python/``; so the script copies the repository (the working tree,
@@ -36,6 +36,7 @@ TESTS: dict[str, list[str]] = {
         "tests/test_pose_error_truths.py",
         "tests/test_trajectory.py",
         "tests/test_infeasible_reasons.py",
+        "tests/test_mutation_survivors.py",
     ],
     "dynamics": [
         "tests/test_dynamics.py",
@@ -44,6 +45,7 @@ TESTS: dict[str, list[str]] = {
         "tests/test_mode_search.py",
         "tests/test_frf.py",
         "tests/test_headlines.py",
+        "tests/test_mutation_survivors.py",
     ],
     "workspace": ["tests/test_workspace.py", "tests/test_headlines.py"],
 }
@@ -159,6 +161,12 @@ def main() -> int:
     parser.add_argument("--work", type=Path, default=Path("/tmp/cdpr_fast_mutmut"))
     parser.add_argument("--children", type=int, default=2, help="mutmut --max-children")
     parser.add_argument("--report-only", action="store_true", help="no run: the last results")
+    parser.add_argument(
+        "--only",
+        action="append",
+        default=[],
+        help="mutants to run (fnmatch pattern, e.g. 'cdpr_fast.dynamics.x_cable_energy*')",
+    )
     args = parser.parse_args()
     modules = [m.strip() for m in args.modules.split(",") if m.strip()]
     unknown = sorted(set(modules) - set(TESTS))
@@ -168,7 +176,9 @@ def main() -> int:
         _copy(args.work)
         _configure(args.work, modules)
         subprocess.run(
-            ["mutmut", "run", "--max-children", str(args.children)], cwd=args.work, check=False
+            ["mutmut", "run", "--max-children", str(args.children), *args.only],
+            cwd=args.work,
+            check=False,
         )
     report(args.work)
     return 0
