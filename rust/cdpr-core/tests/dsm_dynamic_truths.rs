@@ -414,3 +414,70 @@ fn batched_eigenvalues_blocks_and_parameters_are_the_cables_and_matrices() {
     let err = plain.counts(&omegas, true, false).unwrap_err();
     assert!(err.to_string().contains("elements"), "{err}");
 }
+
+#[test]
+fn a_cable_pushing_on_its_chord_has_no_dsm() {
+    // A level chord from A to B with the force at B along ±u: a positive chord tension pulls,
+    // a negative one would push; that is a degenerate input, not a cable.
+    let a = Vector3::new(0.0, 0.0, 1.0);
+    let b = Vector3::new(5.0, 0.0, 1.0);
+    let make = |fx: f64| CableStatics {
+        plane: CablePlane::new(&a, &b).unwrap(),
+        lever: Vector3::zeros(),
+        fx,
+        fz: 0.0,
+        l0: 5.0,
+        tension_platform: fx.abs(),
+        tension_exit: fx.abs(),
+        ea: 1e6,
+        weight: 0.0,
+        chord: 5.0,
+        slack: false,
+    };
+    let pulling = DsmCable::from_statics(&make(10.0), 0.1).unwrap();
+    assert!((pulling.tension - 10.0).abs() < 1e-12);
+    let err = DsmCable::from_statics(&make(-10.0), 0.1).unwrap_err();
+    assert!(err.to_string().contains("not positive"), "{err}");
+}
+
+#[test]
+fn free_free_out_of_plane_block_is_the_taut_string_at_finite_frequency() {
+    // Out of plane the cable is a string at any sag: the free–free 2×2 of (A_v, B_v) is
+    // (T/l) [[x cot x, −x/sin x], [−x/sin x, x cot x]], x = ω l √(m/T).
+    let cs = cable(10.0, 5.0, 2e7, 800.0, 160.0);
+    let m = 5.0 / 9.81;
+    let dc = DsmCable::from_statics(&cs, m).unwrap();
+    for omega in [3.0, 11.0, 29.0] {
+        let k = dc.free_free(omega);
+        let x = omega * dc.l * (m / dc.tension).sqrt();
+        let tl = dc.tension / dc.l;
+        let (diag, coupling) = (tl * x * x.cos() / x.sin(), -tl * x / x.sin());
+        // The same closed form evaluated twice: rounding (measured ≤ 1e-15 relative).
+        let s = diag.abs().max(coupling.abs());
+        assert!((k[(2, 2)] - diag).abs() < 1e-13 * s, "A_v at {omega}");
+        assert!((k[(5, 5)] - diag).abs() < 1e-13 * s, "B_v at {omega}");
+        assert!(
+            (k[(2, 5)] - coupling).abs() < 1e-13 * s,
+            "A_v–B_v at {omega}"
+        );
+        assert!((k[(5, 2)] - coupling).abs() < 1e-13 * s);
+    }
+}
+
+#[test]
+fn negative_count_of_zero_diagonal_matrices() {
+    // Zero diagonals force 2×2 pivots: c (J − I) has eigenvalues c (n − 1) and −c (n − 1
+    // times) for the all-ones J, at scales far from 1 in both directions.
+    for n in 2..7 {
+        for c in [1e-3, 0.1, 7.0, 1e4] {
+            let a = DMatrix::from_fn(n, n, |i, j| if i == j { 0.0 } else { c });
+            assert_eq!(
+                cdpr_core::dsm::negative_count(&a),
+                u64::try_from(n - 1).unwrap(),
+                "n {n}, c {c}"
+            );
+            let neg = -&a;
+            assert_eq!(cdpr_core::dsm::negative_count(&neg), 1, "n {n}, c {c}");
+        }
+    }
+}
