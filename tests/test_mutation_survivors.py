@@ -110,3 +110,26 @@ def test_trajectory_table_columns_and_units():
     header2, _ = S.trajectory(robot, poses).table()
     assert not any(h.startswith(("position_error", "rotation_error")) for h in header2)
     assert header2[0] == "x [m]" and header2[-1] == "status"
+
+
+def test_pose_error_result_carries_its_inputs_and_the_forward_solutions(cogiro_home):
+    """Every field of the result: the loads as given, split into added masses and wrenches, the
+    forward solutions' poses and tensions (one ``forward_statics`` per load, lengths held),
+    the models and the robot."""
+    robot, st = cogiro_home
+    pose = st.pose
+    loads = [25.0, [10.0, 0.0, -30.0, 0.0, 2.0, 0.0]]
+    res = S.pose_error(robot, pose, loads, commanded="spring")
+    assert res.loads == loads
+    np.testing.assert_array_equal(res.added_mass, [25.0, 0.0])
+    np.testing.assert_array_equal(res.wrench, [[0.0] * 6, [10.0, 0.0, -30.0, 0.0, 2.0, 0.0]])
+    assert (res.model, res.commanded) == ("catenary", "spring")
+    assert res.robot is robot
+    l0 = S.inverse_statics(robot, pose, model="spring").unstrained_lengths
+    np.testing.assert_array_equal(res.unstrained_lengths, l0)  # held for every load
+    for k, (mass, wrench) in enumerate(zip(res.added_mass, res.wrench, strict=True)):
+        one = S.forward_statics(robot, l0, wrench=wrench, added_mass=mass, initial_pose=pose)
+        # The same deterministic solve from the same start: bit for bit (measured).
+        np.testing.assert_array_equal(res.poses[k], one.pose.as_array())
+        np.testing.assert_array_equal(res.tensions[k], one.tensions)
+        np.testing.assert_array_equal(res.position_error[k], one.pose.position - pose.position)
