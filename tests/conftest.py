@@ -7,6 +7,8 @@ built once per session. A test that needs a robot by name (parametrised over the
 
 from __future__ import annotations
 
+import signal
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -55,3 +57,19 @@ def robots(r8: Robot, cogiro: Robot, fc8: Robot, camera4: Robot) -> dict[str, Ro
 def home_statics(robots: dict[str, Robot]) -> dict[str, S.StaticsResult]:
     """Catenary inverse statics of each example robot at its home pose, by file stem."""
     return {name: S.inverse_statics(robot, robot.home_pose) for name, robot in robots.items()}
+
+
+@pytest.fixture
+def default_sigint() -> Iterator[None]:
+    """Python's own Ctrl-C handler for the test, whatever the test runner inherited.
+
+    A test suite started in the background of a non-interactive shell inherits SIGINT
+    ignored, and Python then installs no handler: a test that sends itself SIGINT would see
+    nothing happen. The tests of Ctrl-C need the handler an interactive user has.
+    """
+    previous = signal.getsignal(signal.SIGINT)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous if previous is not None else signal.SIG_DFL)

@@ -260,6 +260,7 @@ def test_warnings_from_threads_all_arrive(r8):
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to self needs POSIX signals")
+@pytest.mark.usefixtures("default_sigint")
 def test_ctrl_c_stops_a_long_sweep_early():
     """A chunk of a 100-cable sweep takes seconds: Ctrl-C must not wait for it to finish."""
     robot = ring_robot()

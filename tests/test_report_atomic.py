@@ -197,6 +197,7 @@ def test_manifest_names_outside_the_directory_are_ignored(tmp_path, camera4):
     _assert_complete(out)
 
 
+@pytest.mark.usefixtures("default_sigint")
 def test_ctrl_c_while_moving_files_in_is_held_until_the_report_is_whole(
     old_report, camera4, monkeypatch
 ):
@@ -219,6 +220,7 @@ def test_ctrl_c_while_moving_files_in_is_held_until_the_report_is_whole(
     assert list(old_report.parent.iterdir()) == [old_report]
 
 
+@pytest.mark.usefixtures("default_sigint")
 def test_ctrl_c_while_renaming_a_new_directory(tmp_path, camera4, monkeypatch):
     rename = os.rename
 
