@@ -293,3 +293,42 @@ fn garbage_never_panics() {
         Err(CdprError::InvalidInput { ref field, .. }) if field == "ea"
     ));
 }
+
+#[test]
+fn strained_length_is_the_arc_length_of_the_hanging_curve() {
+    // The stretched length ∫(1 + T/EA) ds against the length of a fine polyline through
+    // `point_at` (an independent route: the end points of the sub-cables from A). Random cases
+    // with the lowest point inside the span, beyond it, and near-vertical ones; the sag
+    // ratios and strains of real cables.
+    let mut rng = Rng(0x5eed_1234_abcd_0001);
+    let mut checked = 0;
+    let mut worst: f64 = 0.0;
+    let n = 4000;
+    while checked < 60 {
+        let (fx, fz, cable) = random_case(&mut rng);
+        let Ok(st) = State::new(fx, fz, &cable) else {
+            continue;
+        };
+        let strain = st.tau_a.max(st.tau_b) / cable.ea;
+        if !(1e-5..0.05).contains(&strain) {
+            continue;
+        }
+        let mut polyline = 0.0;
+        let mut prev = st.point_at(0.0).unwrap();
+        for k in 1..=n {
+            let s = cable.l0 * f64::from(k) / f64::from(n);
+            let p = st.point_at(s.min(cable.l0)).unwrap();
+            polyline += (p - prev).norm();
+            prev = p;
+        }
+        // The polyline is short of the arc by ~ l0 (κ h)²/24 with h = l0/n, κ the curvature.
+        let extension = st.strained_length() - cable.l0;
+        let err = (st.strained_length() - polyline).abs();
+        worst = worst.max(err / extension);
+        checked += 1;
+    }
+    // Relative to the elastic extension l − l0 (what the formula adds): measured 2.7e-6 at
+    // worst, the polyline's chord error and rounding of point_at; an error in the formula
+    // changes it by O(1).
+    assert!(worst < 3e-5, "largest error over the extension {worst}");
+}
