@@ -131,6 +131,7 @@ fn round_trip_force_to_endpoint_to_force() {
     let opts = SolveOptions::default();
     let mut checked = 0;
     let mut max_iter = 0;
+    let mut max_iter_light = 0; // sag ratio w l0 / τ below 1e-3
     while checked < 20_000 {
         let (fx, fz, cable) = random_case(&mut rng);
         let s = State::new(fx, fz, &cable).unwrap();
@@ -152,8 +153,18 @@ fn round_trip_force_to_endpoint_to_force() {
             "round trip error {err:e} > {tol:e}: fx={fx} fz={fz} {cable:?}"
         );
         max_iter = max_iter.max(sol.iterations);
+        if cable.weight * cable.l0 < 1e-3 * s.tau_b.max(s.tau_a) {
+            max_iter_light = max_iter_light.max(sol.iterations);
+        }
     }
-    assert!(max_iter <= 20, "worst case took {max_iter} iterations");
+    // The start (the elastic parabola, or Peyrot–Goulois for large sag) is close enough for
+    // Newton to need at most 4 steps over these cases, 1 for light cables (measured: 4 and 1
+    // of 20 000); one more step of margin each. A start that lost its accuracy shows here.
+    assert!(max_iter <= 5, "worst case took {max_iter} iterations");
+    assert!(
+        max_iter_light <= 2,
+        "light cables took {max_iter_light} iterations"
+    );
 }
 
 #[test]
