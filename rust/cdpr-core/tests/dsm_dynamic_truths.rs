@@ -5,44 +5,25 @@
 //! damped cable DSM; the taut-string limit is the classic string impedance); the first axial
 //! frequency `(π/l) √(EA/m)`; and the robot's log-determinant, batched matrices and counts
 //! against dense nalgebra work on the assembled matrix.
-use cdpr_core::catenary::{Cable, CablePlane, State};
+use cdpr_core::catenary::CablePlane;
 use cdpr_core::dsm::{Damping, DsmCable, DsmModel, RobotDsm};
 use cdpr_core::fe_chain::FeCable;
 use cdpr_core::robot::examples::cogiro;
 use cdpr_core::robot::Pose;
 use cdpr_core::state::{CableStatics, Load, Model};
 use cdpr_core::statics::{inverse, StaticsOptions};
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{DMatrix, Vector3};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// A cable of unstrained length `l0`, weight `w` [N/m], rigidity `ea`, with force components
-/// `(fx, fz)` at B, hung from A in a vertical plane at 30° to e_x.
+mod common;
+
+/// A hung cable's statics record (tests/common: A = (1, −2, 4) m, plane at 30° to e_x).
 fn cable(l0: f64, w: f64, ea: f64, fx: f64, fz: f64) -> CableStatics {
-    let c = Cable::new(l0, w, ea).unwrap();
-    let st = State::new(fx, fz, &c).unwrap();
-    let p = st.endpoint();
-    let u = Vector3::new(30f64.to_radians().cos(), 30f64.to_radians().sin(), 0.0);
-    let a = Vector3::new(1.0, -2.0, 4.0);
-    let b = a + u * p[0] + Vector3::z() * p[1];
-    CableStatics {
-        plane: CablePlane::new(&a, &b).unwrap(),
-        lever: Vector3::zeros(),
-        fx: st.fx,
-        fz: st.fz,
-        l0,
-        tension_platform: st.tau_b,
-        tension_exit: st.tau_a,
-        ea,
-        weight: w,
-        chord: (b - a).norm(),
-        slack: false,
-    }
+    common::hung_cable(l0, w, ea, fx, fz).0
 }
 
-fn rel(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
-    (a - b).norm() / b.norm()
-}
+use common::rel;
 
 #[test]
 fn sagging_cable_dsm_is_the_fine_fe_chain_at_finite_frequency() {

@@ -3,43 +3,15 @@
 //! its clamped count is the taut string's `ω_n = nπ/l √(T/m)` for a light cable (Irvine &
 //! Caughey 1974, out-of-plane and antisymmetric modes); its chord frame is orthonormal with
 //! `e_n` up; and the chord-frame parameters follow their definitions.
-use cdpr_core::catenary::{stiffness_world, Cable, CablePlane, State};
+use cdpr_core::catenary::stiffness_world;
 use cdpr_core::dsm::{Damping, DsmCable};
-use cdpr_core::state::CableStatics;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
-/// A cable of unstrained length `l0`, weight `w` [N/m], rigidity `ea`, with force components
-/// `(fx, fz)` at B, hung from A in a vertical plane at 30° to e_x.
-fn cable(l0: f64, w: f64, ea: f64, fx: f64, fz: f64) -> (CableStatics, State, CablePlane) {
-    let c = Cable::new(l0, w, ea).unwrap();
-    let st = State::new(fx, fz, &c).unwrap();
-    let p = st.endpoint();
-    let u = Vector3::new(30f64.to_radians().cos(), 30f64.to_radians().sin(), 0.0);
-    let a = Vector3::new(1.0, -2.0, 4.0);
-    let b = a + u * p[0] + Vector3::z() * p[1];
-    let plane = CablePlane::new(&a, &b).unwrap();
-    let cs = CableStatics {
-        plane,
-        lever: Vector3::zeros(),
-        fx: st.fx,
-        fz: st.fz,
-        l0,
-        tension_platform: st.tau_b,
-        tension_exit: st.tau_a,
-        ea,
-        weight: w,
-        chord: (b - a).norm(),
-        slack: false,
-    };
-    (cs, st, plane)
-}
+mod common;
+use common::{hung_cable as cable, rel};
 
 const EA_LOW: f64 = 2e7;
-
-fn rel(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
-    (a - b).norm() / b.norm()
-}
 
 #[test]
 fn low_frequency_limit_is_the_exact_catenary_stiffness_to_the_sag_error() {
