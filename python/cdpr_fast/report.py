@@ -217,6 +217,13 @@ class _Page:
     def add(self, text: str) -> None:
         self.parts.append(text)
 
+    def write_json(self, data: Any) -> None:
+        """Write ``data`` (made JSON-able) as ``report.json`` beside the page."""
+        (self.out / "report.json").write_text(
+            json.dumps(jsonable(data), indent=1), encoding="utf-8"
+        )
+        self.files.append("report.json")
+
     def figure(self, fig: Figure, name: str, caption: str, *, wide: bool = False) -> str:
         """Render ``fig`` as an embedded PNG; return its ``<figure>`` element (``id`` ``name``).
 
@@ -238,6 +245,16 @@ class _Page:
             f'<figure id="{_e(name)}"{cls}><img src="data:image/png;base64,{data}" '
             f'alt="{_e(caption)}"><figcaption>{_e(caption)}</figcaption></figure>'
         )
+
+
+def _html_document(title: str, body: str) -> str:
+    """A whole page: the shared style sheet, ``title`` (escaped) and the ``body`` markup."""
+    return (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">'
+        f"<title>{_e(title)}</title><style>{CSS}</style></head>"
+        f"<body>{body}</body></html>\n"
+    )
 
 
 def _new_figure(width: float, height: float) -> Figure:
@@ -908,10 +925,7 @@ def write_report(
         page.add(_modes_section(modes, band, f_hi, int(n_modes), fig_freq, pairing))
         page.add(_frf_section(peaks, band, fig_frf, dof_z))
         page.add(f'<h2 id="workspace">Workspace maps</h2>{ws_html}')
-        (page.out / "report.json").write_text(
-            json.dumps(jsonable(data), indent=1), encoding="utf-8"
-        )
-        page.files.append("report.json")
+        page.write_json(data)
         page.add(
             f'<footer>Numbers (SI units): <a href="report.json">report.json</a>, written beside '
             f"this page. Written by cdpr_fast {_e(__version__)} on "
@@ -921,10 +935,7 @@ def write_report(
             "Deblaise 2015), Wittrick–Williams mode count (1971).</footer>"
         )
         (page.out / PAGE).write_text(
-            '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-            '<meta name="viewport" content="width=device-width, initial-scale=1">'
-            f"<title>{_e(robot.name)}: cdpr_fast report</title><style>{CSS}</style></head>"
-            f"<body>{''.join(page.parts)}</body></html>\n",
+            _html_document(f"{robot.name}: cdpr_fast report", "".join(page.parts)),
             encoding="utf-8",
         )
         page.files.append(PAGE)
@@ -1645,14 +1656,13 @@ def measurement_report(
     for pe in comp.pose_errors:
         load = f"{pe.load:g} kg" if np.ndim(pe.load) == 0 else _pose_text(pe.load)
         for k in range(pe.measured.size):
-            unit_scale = 1e3
             pe_rows.append(
                 [
                     f"{pe.measurement}: {labels[k]}",
                     load,
-                    float(unit_scale * pe.measured[k]),
-                    float(unit_scale * pe.before[k]),
-                    float(unit_scale * pe.after[k]),
+                    float(1e3 * pe.measured[k]),  # mm | mrad
+                    float(1e3 * pe.before[k]),
+                    float(1e3 * pe.after[k]),
                 ]
             )
     pe_html = '<h2 id="fit-pose-errors">Pose errors under loads</h2>' + (
@@ -1700,13 +1710,11 @@ def measurement_report(
         + f"<p>{len(measurements)} measurements; fitted: {_e(', '.join(result.names))}.</p>"
         + warn_html
     )
-    text = (
-        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-        '<meta name="viewport" content="width=device-width, initial-scale=1">'
-        f"<title>{_e(robot.name)}: model vs measurements</title><style>{CSS}</style></head>"
-        f"<body>{head}{params_html}{modes_html}{frf_html}{pe_html}{res_html}"
+    text = _html_document(
+        f"{robot.name}: model vs measurements",
+        f"{head}{params_html}{modes_html}{frf_html}{pe_html}{res_html}"
         f"<footer>Written by cdpr_fast {_e(__version__)} on "
-        f"{_e(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))}.</footer></body></html>\n"
+        f"{_e(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))}.</footer>",
     )
     out.mkdir(parents=True, exist_ok=True)
     target = out / MEASUREMENT_PAGE
@@ -2028,10 +2036,7 @@ def design_report(
             "version": __version__,
             "seconds": seconds,
         }
-        (page.out / "report.json").write_text(
-            json.dumps(jsonable(data), indent=1), encoding="utf-8"
-        )
-        page.files.append("report.json")
+        page.write_json(data)
         page.add(
             f'<footer>Numbers (SI units): <a href="report.json">report.json</a>, written beside '
             f"this page. Written by cdpr_fast {_e(__version__)} on "
@@ -2039,10 +2044,7 @@ def design_report(
             "Pareto sets: non-dominated designs; NSGA-II: Deb et al. (2002).</footer>"
         )
         (page.out / PAGE).write_text(
-            '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-            '<meta name="viewport" content="width=device-width, initial-scale=1">'
-            f"<title>{_e(title)}: cdpr_fast design study</title><style>{CSS}</style></head>"
-            f"<body>{''.join(page.parts)}</body></html>\n",
+            _html_document(f"{title}: cdpr_fast design study", "".join(page.parts)),
             encoding="utf-8",
         )
         page.files.append(PAGE)
