@@ -135,10 +135,21 @@ fn light_damped_cable_is_the_complex_taut_string() {
                 );
             }
             assert!(e.kapsi.norm() < 1e-8 * ka.norm(), "kapsi {}", e.kapsi);
-            // Damping dissipates: the imaginary part of the driving-point impedances is
-            // positive for e^{iωt} (a loss), and grows with η or c.
-            if eta > 0.0 || c > 0.0 {
-                assert!(e.ka.im > 0.0 || c > 0.0, "ka {}", e.ka);
+            // Damping dissipates: for e^{iωt} the imaginary part of a driving-point impedance
+            // is positive (a loss) where that motion is damped, and zero where it is not:
+            // transverse motion by tension damping or viscous drag, axial by the loss factor.
+            let transverse_damped = (tension && eta > 0.0) || c > 0.0;
+            if transverse_damped {
+                assert!(e.kvv.im > 0.0, "kvv {} (η {eta}, c {c})", e.kvv);
+            } else {
+                assert_eq!(e.kvv.im, 0.0, "kvv {}", e.kvv);
+            }
+            if eta > 0.0 {
+                assert!(e.ka.im > 0.0, "ka {}", e.ka);
+            } else {
+                // Viscous drag reaches the axial entry only through the sag (λ² ≈ 1e-17 here):
+                // measured 9e-18 of it.
+                assert!(e.ka.im.abs() <= 1e-15 * e.ka.norm(), "ka {}", e.ka);
             }
         }
     }
