@@ -193,23 +193,32 @@ def _opt_out(p: argparse.ArgumentParser) -> None:
     p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
 
 
-def _out_path(args: argparse.Namespace) -> Path | None:
+def _out_path(
+    args: argparse.Namespace, formats: Sequence[str] = FORMATS, what: str = "a file name"
+) -> Path | None:
     """``--out``, checked before any work: its extension, its directory, an existing file."""
     if getattr(args, "out", None) is None:
         return None
     out = Path(args.out)
-    if out.suffix.lower() not in FORMATS:
-        raise InvalidInputError.of(
-            "--out", f"expected a file name ending in .nc, .csv or .json, got {out.name!r}"
-        )
+    if out.suffix.lower() not in formats:
+        names = ", ".join(formats[:-1]) + " or " + formats[-1] if len(formats) > 1 else formats[0]
+        raise InvalidInputError.of("--out", f"expected {what} ending in {names}, got {out.name!r}")
     if os.path.lexists(out) and not args.overwrite:
         raise InvalidInputError.of("--out", f"{out} exists (pass --overwrite to replace it)")
     try:
-        check_output(out, overwrite=True)
+        check_output(out, overwrite=True, formats=formats)
     except InvalidInputError as exc:
         raise InvalidInputError.of("--out", str(exc).removeprefix("path: ")) from None
-    require_xarray()
+    if formats is FORMATS:
+        require_xarray()
     return out
+
+
+def _report_dir(args: argparse.Namespace) -> Path | None:
+    """``--report``, checked before any work: a directory, or a path that does not exist."""
+    if args.report is not None and args.report.exists() and not args.report.is_dir():
+        raise InvalidInputError.of("--report", f"{args.report} exists and is not a directory")
+    return args.report
 
 
 def _write_out(dataset: Any, out: Path, args: argparse.Namespace) -> str:
@@ -999,18 +1008,8 @@ def _cmd_fit(robot: Robot, pose: Pose, args: argparse.Namespace) -> tuple[dict[s
     from .identification import fit, write_robot
 
     t0 = time.perf_counter()
-    out: Path | None = args.out
-    if out is not None:
-        if out.suffix.lower() != ".toml":
-            raise InvalidInputError.of(
-                "--out", f"expected a robot file ending in .toml, got {out.name!r}"
-            )
-        if os.path.lexists(out) and not args.overwrite:
-            raise InvalidInputError.of("--out", f"{out} exists (pass --overwrite to replace it)")
-        if not out.parent.is_dir():
-            raise InvalidInputError.of("--out", f"directory {str(out.parent)!r} does not exist")
-    if args.report is not None and args.report.exists() and not args.report.is_dir():
-        raise InvalidInputError.of("--report", f"{args.report} exists and is not a directory")
+    out = _out_path(args, (".toml",), "a robot file")
+    _report_dir(args)
     meas, sources = _fit_measurements(args.measurements, pose)
     params = _fit_parameters(args.parameters, meas)
     if args.per_cable and "axial_stiffness" not in params:
@@ -1256,8 +1255,7 @@ def _cmd_design(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     if args.out is None and spec.out is not None:
         args.out = spec.out
     out = _out_path(args)
-    if args.report is not None and args.report.exists() and not args.report.is_dir():
-        raise InvalidInputError.of("--report", f"{args.report} exists and is not a directory")
+    _report_dir(args)
     ds = design_study.run_spec(spec)
     params = [k for k in design_study.PARAMETERS if k in ds.data_vars]
     ranked = list(spec.objectives)
