@@ -47,7 +47,8 @@ def test_trajectory_equals_cold_solves_and_reports_infeasible_poses(robots, name
         assert (tr.tensions[k] >= min(c.tension_min for c in robot.cables) * (1 - 1e-12)).all()
     ok = cold.success
     # Warm starts end at the same KKT point as cold solves, within the SQP's stopping rule (a
-    # last step below 1e-10 of the tension scale): measured 2e-11 relative on both robots.
+    # last step below 1e-10 of the tension scale): measured 6e-11 relative on R8, 1e-13 on CoGiRo
+    # (warm starts extrapolated from the two poses before).
     np.testing.assert_allclose(tr.unstrained_lengths[ok], cold.unstrained_lengths[ok], rtol=1e-9)
     np.testing.assert_allclose(tr.tensions[ok], cold.tensions[ok], rtol=1e-9)
     np.testing.assert_allclose(tr.tensions_exit[ok], cold.tensions_exit[ok], rtol=1e-9)

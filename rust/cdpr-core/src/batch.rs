@@ -269,18 +269,25 @@ pub fn inverse_path(
     let parts = map_indexed(segments, parallel, |s| {
         let mut out: Vec<StaticsItem> = Vec::with_capacity(PATH_SEGMENT);
         let mut previous: Option<Statics> = None;
+        let mut before: Option<Statics> = None;
         for k in s * PATH_SEGMENT..((s + 1) * PATH_SEGMENT).min(n) {
             let item = pose_and_load(poses, wrenches, added_mass, k).and_then(|(pose, load)| {
+                // From the two solutions before, extrapolated to this pose, else the last.
+                let start = match (&previous, &before) {
+                    (Some(p), Some(b)) => Some(extrapolate(robot, b, p, &pose)),
+                    (p, _) => p.clone(),
+                };
                 // A warm start that fails is retried cold: a pose is reported failed only
                 // where the cold solve fails too.
-                inverse_from(robot, &pose, model, &load, opts, previous.as_ref()).or_else(|e| {
-                    if previous.is_some() {
+                inverse_from(robot, &pose, model, &load, opts, start.as_ref()).or_else(|e| {
+                    if start.is_some() {
                         inverse(robot, &pose, model, &load, opts)
                     } else {
                         Err(e)
                     }
                 })
             });
+            before = if item.is_ok() { previous.take() } else { None };
             previous = item.as_ref().ok().cloned();
             out.push(item.map(|st| {
                 let stable = is_stable(robot, &st).unwrap_or(false);
@@ -290,6 +297,33 @@ pub fn inverse_path(
         out
     })?;
     Ok(parts.into_iter().flatten().collect())
+}
+
+/// The start of a path's next pose from the solutions `before` and `last` of the two poses
+/// before it: each cable's tension, forces and length extrapolated linearly along the path,
+/// `last + r (last − before)`, with `r` the ratio of the pose steps (positions plus rotations
+/// times the robot's length scale); `last` itself where the steps are too uneven for a line
+/// (`r` outside (0, 2]). A start only: [`inverse_from`] solves the pose from it.
+fn extrapolate(robot: &Robot, before: &Statics, last: &Statics, pose: &Pose) -> Statics {
+    let l = robot.length_scale();
+    let dist = |a: &Pose, b: &Pose| {
+        let e = a.error(b);
+        (e.fixed_rows::<3>(0).norm_squared() + l * l * e.fixed_rows::<3>(3).norm_squared()).sqrt()
+    };
+    let (d1, d0) = (dist(pose, &last.pose), dist(&last.pose, &before.pose));
+    let r = d1 / d0;
+    let mut start = last.clone();
+    if !(r > 0.0 && r <= 2.0) || before.cables.len() != last.cables.len() {
+        return start;
+    }
+    for (c, b) in start.cables.iter_mut().zip(&before.cables) {
+        let ext = |now: f64, then: f64| now + r * (now - then);
+        c.tension_platform = ext(c.tension_platform, b.tension_platform);
+        c.fx = ext(c.fx, b.fx);
+        c.fz = ext(c.fz, b.fz);
+        c.l0 = ext(c.l0, b.l0);
+    }
+    start
 }
 
 /// Forward statics of unstrained lengths `l0` `(m,)` under `n` loads (`wrenches` `(n, 6)`,

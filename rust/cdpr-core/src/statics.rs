@@ -5,7 +5,7 @@
 
 use crate::catenary::{solve_from, Cable, CablePlane, SolveOptions, State};
 use crate::error::CdprError;
-use crate::qp::{min_norm, QpError};
+use crate::qp::{dense_bounds, min_norm, min_norm_bounds, Bound, QpError};
 use crate::robot::{Pose, Robot};
 use crate::state::{
     external_wrench, residual_norm, wrench_residual, CableStatics, Load, Model, Statics,
@@ -79,6 +79,75 @@ struct CurvePoint {
     tangent: Vector3<f64>,
 }
 
+/// The start of [`curve_point`] without a nearby point: `(fx, fz, l0)` of the inextensible
+/// catenary through the span `(x, z)` (`x > 0`) with tension `tau` at B on the taut side of
+/// its knee, the length then shortened by the mean strain. Along the family of
+/// [`catenary_end_tension`], `u = x w/(2 H)`: `τ_B(u) = H cosh(μ + u)` falls with `u` up to
+/// the knee, so a Newton iteration in `ln u` from the straight cable's `u` (safeguarded: steps
+/// of at most 1, halved while they overshoot the knee) finds it in a few steps. The force at B
+/// is `(H, H sinh(μ + u))` and the length `a (sinh(μ + u) − sinh(μ − u))`, `a = H/w` (Irvine
+/// 1981, §1.3). `None` where the tension lies below the knee (no taut catenary has it) or the
+/// iteration does not settle; weightless cables give the straight cable exactly.
+fn taut_catenary(x: f64, z: f64, weight: f64, ea: f64, tau: f64) -> Option<(f64, f64, f64)> {
+    let chord = x.hypot(z);
+    if !(x > 0.0 && tau > 0.0) {
+        return None;
+    }
+    if weight == 0.0 {
+        return Some((tau * x / chord, tau * z / chord, chord / (1.0 + tau / ea)));
+    }
+    // τ_B(u) and dτ_B/d(ln u), with sinh μ = z u / (x sinh u).
+    let eval = |u: f64| {
+        let a = x / (2.0 * u);
+        let sh = u.sinh();
+        let smu = z * u / (x * sh);
+        let mu = crate::catenary::asinh(smu);
+        let (e, c) = ((mu + u).sinh(), (mu + u).cosh());
+        let dsmu = (z / x) * (sh - u * u.cosh()) / (sh * sh);
+        let dmu = dsmu / (1.0 + smu * smu).sqrt();
+        let t = weight * a * c;
+        // d/du [w a cosh(μ + u)] with a' = −a/u, times u.
+        let dt = weight * (-a * c + a * u * e * (dmu + 1.0));
+        (t, dt, mu, a)
+    };
+    let mut lu = (x * weight * chord / (2.0 * tau * x)).ln();
+    let (mut t, mut dt, mut mu, mut a) = eval(lu.exp());
+    for _ in 0..30 {
+        if !(dt < 0.0 && t.is_finite()) {
+            return None;
+        }
+        let step = ((t - tau) / dt).clamp(-1.0, 1.0);
+        let mut h = 1.0;
+        let mut next = None;
+        for _ in 0..20 {
+            let trial = eval((lu - h * step).exp());
+            if trial.1 < 0.0 && trial.0.is_finite() {
+                next = Some(trial);
+                break;
+            }
+            h *= 0.5;
+        }
+        let trial = next?;
+        lu -= h * step;
+        (t, dt, mu, a) = trial;
+        if (h * step).abs() <= 1e-10 {
+            break;
+        }
+    }
+    if (t - tau).abs() > 1e-6 * tau {
+        return None;
+    }
+    let u = lu.exp();
+    let h = weight * a;
+    let (tb, ta) = (h * (mu + u).cosh(), h * (mu - u).cosh());
+    let length = a * ((mu + u).sinh() - (mu - u).sinh());
+    Some((
+        h,
+        h * (mu + u).sinh(),
+        length / (1.0 + 0.5 * (tb + ta) / ea),
+    ))
+}
+
 /// Solve `(fx, fz, l0)` with B at the span of `plane` and tension `tau` at B (3×3 Newton).
 fn curve_point(
     plane: &CablePlane,
@@ -119,7 +188,7 @@ fn curve_point(
             tangent: Vector3::new(0.0, sigma, dl0),
         });
     }
-    let (mut fx, mut fz, mut l0) = match start {
+    let (mut fx, mut fz, mut l0) = match start.or_else(|| taut_catenary(x, z, weight, ea, tau)) {
         Some(s) => s,
         None => {
             let l0 = (chord / (1.0 + tau / ea)).max(1e-9 * chord);
@@ -135,7 +204,10 @@ fn curve_point(
         let e = s.endpoint();
         Some((s, Vector3::new(e[0] - x, e[1] - z, s.tau_b - tau)))
     };
-    let norm = |r: &Vector3<f64>| (r[0].hypot(r[1]) / chord).hypot(r[2] / tau);
+    // Squares, not `hypot`: the residuals are small against the chord and the tension.
+    let norm = |r: &Vector3<f64>| {
+        ((r[0] * r[0] + r[1] * r[1]) / (chord * chord) + (r[2] / tau) * (r[2] / tau)).sqrt()
+    };
     let (mut st, mut r) = eval(fx, fz, l0).ok_or_else(slack)?;
     let mut rn = norm(&r);
     let floor = 16.0 * f64::EPSILON * (1.0 + st.cable.l0 / chord);
@@ -296,48 +368,56 @@ fn tension_qp(
         .collect();
     let az = DMatrix::from_fn(a.nrows(), m, |r, i| a[(r, i)] * sc[i]);
     let bz = b - a * DVector::from_column_slice(&off);
-    let c = DMatrix::from_fn(2 * m, m, |j, i| {
+    // Each inequality bounds one z_i: rows j < m are `τ_i ≥ lower_i`, rows m + i the
+    // linearised `τ_A ≤ τ_max` of cable i, dropped where that bound is infinite.
+    let bound = |j: usize| {
         if j < m {
-            if i == j {
-                sc[i]
-            } else {
-                0.0
+            Bound {
+                var: j,
+                coef: sc[j],
+                d: lower[j] - off[j],
             }
-        } else if i == j - m {
-            -hi_slope[i] * sc[i]
         } else {
-            0.0
+            let i = j - m;
+            Bound {
+                var: i,
+                coef: -hi_slope[i] * sc[i],
+                d: -hi_rhs[i] + hi_slope[i] * off[i],
+            }
         }
-    });
-    let d = DVector::from_fn(2 * m, |j, _| {
-        if j < m {
-            lower[j] - off[j]
-        } else {
-            -hi_rhs[j - m] + hi_slope[j - m] * off[j - m]
-        }
-    });
-    // Drop the rows of infinite upper bounds.
-    let keep: Vec<usize> = (0..2 * m).filter(|&j| d[j].is_finite()).collect();
-    let c = c.select_rows(keep.iter());
-    let d = d.select_rows(keep.iter());
-    let sol = min_norm(&az, &bz, &c, &d).map_err(|e| {
-        let e = match e {
-            QpError::Infeasible { violated, active } => QpError::Infeasible {
-                violated: keep[violated],
-                active: active.iter().map(|&j| keep[j]).collect(),
-            },
-            other => other,
-        };
-        qp_error(robot, e, m)
-    })?;
+    };
+    let keep: Vec<usize> = (0..2 * m).filter(|&j| bound(j).d.is_finite()).collect();
+    let bounds: Vec<Bound> = keep.iter().map(|&j| bound(j)).collect();
+    let fast = if bounds.iter().all(|c| c.coef != 0.0 && c.coef.is_finite()) {
+        min_norm_bounds(&az, &bz, &bounds)
+    } else {
+        None
+    };
+    // The closed-form projections of `min_norm_bounds` where they apply (every pose away from
+    // the degenerate cases it declines), else the QR-based general solver on the same problem.
+    let sol = fast
+        .unwrap_or_else(|| {
+            let (c, d) = dense_bounds(&bounds, m);
+            min_norm(&az, &bz, &c, &d)
+        })
+        .map_err(|e| {
+            let e = match e {
+                QpError::Infeasible { violated, active } => QpError::Infeasible {
+                    violated: keep[violated],
+                    active: active.iter().map(|&j| keep[j]).collect(),
+                },
+                other => other,
+            };
+            qp_error(robot, e, m)
+        })?;
     // Multipliers of the wrench equations: z = A_zᵀ λ + Σ u_j n_j.
     let mut r = sol.y.clone();
-    for (&j, &u) in sol.active.iter().zip(&sol.multipliers) {
-        r -= c.row(j).transpose() * u;
+    for (&k, &u) in sol.active.iter().zip(&sol.multipliers) {
+        r[bounds[k].var] -= bounds[k].coef * u;
     }
     // Least squares A_zᵀ λ = r by the normal equations (A_z has full row rank whenever the
     // QP had a solution with independent wrench rows; otherwise no curvature correction).
-    let lambda = (&az * az.transpose())
+    let lambda = gram(&az)
         .cholesky()
         .map(|ch| ch.solve(&(&az * &r)))
         .unwrap_or_else(|| DVector::zeros(a.nrows()));
@@ -345,6 +425,21 @@ fn tension_qp(
     let active: Vec<usize> = sol.active.iter().map(|&j| keep[j]).collect();
     let (lo, hi) = active_bounds(&active, m);
     Ok(TensionQp { y, lo, hi, lambda })
+}
+
+/// `A Aᵀ` by dot products of rows (the matrices here have at most six rows and a robot's
+/// number of columns, too small for a blocked product to pay for its packing).
+fn gram(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let r = a.nrows();
+    let mut g = DMatrix::zeros(r, r);
+    for i in 0..r {
+        for k in 0..=i {
+            let v = a.row(i).dot(&a.row(k));
+            g[(i, k)] = v;
+            g[(k, i)] = v;
+        }
+    }
+    g
 }
 
 /// The minimum-norm solution of `A τ = b` clipped to `[lower, upper]` (`lower` where `A Aᵀ` is
@@ -356,7 +451,7 @@ fn least_squares_tensions(
     upper: &[f64],
 ) -> DVector<f64> {
     let m = a.ncols();
-    let tau = (a * a.transpose())
+    let tau = gram(a)
         .cholesky()
         .map(|ch| a.transpose() * ch.solve(b))
         .unwrap_or_else(|| DVector::from_column_slice(lower));
@@ -368,13 +463,21 @@ fn wrench_rows(robot: &Robot) -> usize {
     robot.dof()
 }
 
-fn column(robot: &Robot, f: &Vector3<f64>, lever: &Vector3<f64>) -> DVector<f64> {
-    let l = robot.length_scale();
+/// The wrench column of a cable force `f` at `lever`: force rows, then (rigid platforms) the
+/// moment rows scaled by 1/L; the rows past [`wrench_rows`] are zero.
+fn column(robot: &Robot, f: &Vector3<f64>, lever: &Vector3<f64>) -> Vector6<f64> {
     if robot.platform().rigid {
-        let m = lever.cross(f) / l;
-        DVector::from_vec(vec![f[0], f[1], f[2], m[0], m[1], m[2]])
+        let m = lever.cross(f) / robot.length_scale();
+        Vector6::new(f[0], f[1], f[2], m[0], m[1], m[2])
     } else {
-        DVector::from_vec(vec![f[0], f[1], f[2]])
+        Vector6::new(f[0], f[1], f[2], 0.0, 0.0, 0.0)
+    }
+}
+
+/// Write the first `a.nrows()` entries of `col` into column `i` of `a`.
+fn set_column(a: &mut DMatrix<f64>, i: usize, col: &Vector6<f64>) {
+    for r in 0..a.nrows() {
+        a[(r, i)] = col[r];
     }
 }
 
@@ -502,7 +605,7 @@ pub fn inverse_from(
     // Straight-cable QP.
     let mut a = DMatrix::zeros(rows, m);
     for (i, g) in geo.iter().enumerate() {
-        a.set_column(i, &column(robot, &(-g.dir), &g.lever));
+        set_column(&mut a, i, &column(robot, &(-g.dir), &g.lever));
     }
     let tmax: Vec<f64> = robot.cables().iter().map(|c| c.tension_max).collect();
     let tmin: Vec<f64> = robot.cables().iter().map(|c| c.tension_min).collect();
@@ -600,6 +703,11 @@ pub fn inverse_from(
     let mut tau = tau0.clone();
     let mut pts: Vec<CurvePoint> = Vec::with_capacity(m);
     for i in 0..m {
+        // A start below KNEE_MARGIN × `knee_above` may lie below the knee, where no curve
+        // point exists: its exact bound first, instead of a failed solve.
+        if !settled[i] && tau[i] < KNEE_MARGIN * knee_above[i] {
+            raise(i, &mut lower, &mut settled)?;
+        }
         tau[i] = tau[i].max(lower[i]);
         let guess = start.map(|st| {
             let c = &st.cables[i];
@@ -636,8 +744,11 @@ pub fn inverse_from(
             let f = -g.plane.to_world(s.fx, s.fz);
             let df = -g.plane.to_world(t[0], t[1]);
             let col = column(robot, &df, &g.lever);
-            bl -= column(robot, &f, &g.lever) - &col * tau[i];
-            a.set_column(i, &col);
+            let fcol = column(robot, &f, &g.lever);
+            for r in 0..rows {
+                bl[r] -= fcol[r] - col[r] * tau[i];
+            }
+            set_column(&mut a, i, &col);
             let dfa = t[1] - s.cable.weight * t[2];
             let dta = (s.fx * t[0] + s.fa * dfa) / s.tau_a;
             let c = &robot.cables()[i];
@@ -669,7 +780,7 @@ pub fn inverse_from(
                     let t2 = &p2.tangent;
                     let d2 = column(robot, &(-g.plane.to_world(t2[0], t2[1])), &g.lever);
                     let curv = (d2 - d1) / dt;
-                    hess[i] = (1.0 - lam.dot(&curv)).max(0.05);
+                    hess[i] = (1.0 - lam.dot(&curv.rows(0, rows))).max(0.05);
                 }
             }
         }
@@ -677,6 +788,17 @@ pub fn inverse_from(
         let y = qp.y;
         lambda = Some(qp.lambda);
         bounds = (qp.lo, qp.hi);
+        // As at the start: a cable asked for a tension that may lie below its knee gets its
+        // exact bound, and the QP is solved again if that moves the bound.
+        let mut moved = false;
+        for i in 0..m {
+            if !settled[i] && y[i] < KNEE_MARGIN * knee_above[i] {
+                moved |= raise(i, &mut lower, &mut settled)?;
+            }
+        }
+        if moved {
+            continue;
+        }
         // Step along y − τ, halving while a curve point cannot be solved.
         let dir = &y - &tau;
         let mut alpha = 1.0;
@@ -872,7 +994,7 @@ pub fn inextensible_knee(plane: &CablePlane, weight: f64) -> f64 {
 /// Tension at B [N] of the inextensible catenary with `u = x/(2a)` through spans `(x, z)`.
 fn catenary_end_tension(x: f64, z: f64, weight: f64, u: f64) -> f64 {
     let a = x / (2.0 * u);
-    let mu = (z / (2.0 * a * u.sinh())).asinh();
+    let mu = crate::catenary::asinh(z / (2.0 * a * u.sinh()));
     weight * a * (mu + u).cosh()
 }
 

@@ -62,6 +62,21 @@ fn norm2(a: f64, b: f64) -> f64 {
     }
 }
 
+/// `asinh(t)`, as `ln1p(|t| + t²/(1 + √(1 + t²)))` with the sign of `t` (the form of the
+/// standard library's, free of cancellation at small `|t|`) but with the square root in place
+/// of its `hypot`, which costs several times more and is not needed below `|t| = 1e150`;
+/// `ln|t| + ln 2` above, where `√(1 + t²) = |t|` in `f64`.
+#[inline]
+pub(crate) fn asinh(t: f64) -> f64 {
+    let a = t.abs();
+    let v = if a < 1e150 {
+        (a + a * a / (1.0 + (1.0 + a * a).sqrt())).ln_1p()
+    } else {
+        a.ln() + std::f64::consts::LN_2
+    };
+    v.copysign(t)
+}
+
 /// `asinh(t)/t`, exact at `t = 0`.
 #[inline]
 fn asinhc(t: f64) -> f64 {
@@ -69,7 +84,7 @@ fn asinhc(t: f64) -> f64 {
         let t2 = t * t;
         1.0 - t2 / 6.0 + 3.0 * t2 * t2 / 40.0
     } else {
-        t.asinh() / t
+        asinh(t) / t
     }
 }
 
@@ -146,7 +161,7 @@ impl State {
             // The lowest point lies inside the span: both asinh terms add, no cancellation,
             // and w > 0 because fz > fa.
             (
-                ((fz / fx).asinh() - (fa / fx).asinh()) / w,
+                (asinh(fz / fx) - asinh(fa / fx)) / w,
                 (fz / tau_b - fa / tau_a) / w,
             )
         } else {
