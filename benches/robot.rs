@@ -1,7 +1,7 @@
 //! Criterion benches of the robot-level kernels on the example robots (docs/examples.md):
 //! sag-aware inverse statics per pose, forward statics per load case, robot DSM evaluation
-//! and Wittrick–Williams count per frequency.
-use cdpr_core::dsm::RobotDsm;
+//! and Wittrick–Williams count per frequency, the damped receptance over 1000 frequencies.
+use cdpr_core::dsm::{Damping, DsmModel, RobotDsm};
 use cdpr_core::robot::examples::{cogiro, r8};
 use cdpr_core::robot::Pose;
 use cdpr_core::state::{Load, Model};
@@ -53,6 +53,24 @@ fn bench_robot(c: &mut Criterion) {
         c.bench_function(
             &format!("{name}: Wittrick-Williams count at one frequency"),
             |b| b.iter(|| dsm.count(black_box(25.0))),
+        );
+        // The damped receptance K_R⁻¹ over 1000 frequencies (the FRF's core work), one thread.
+        let model = DsmModel::new(&robot, &st, None).unwrap();
+        let damping = Damping {
+            loss_factor: 0.02,
+            tension: true,
+            viscous: 0.0,
+        };
+        let omegas: Vec<f64> = (0..1000).map(|k| 1.0 + 0.25 * k as f64).collect();
+        c.bench_function(
+            &format!("{name}: damped receptance at 1000 frequencies"),
+            |b| {
+                b.iter(|| {
+                    model
+                        .damped(black_box(&omegas), &damping, true, false)
+                        .unwrap()
+                })
+            },
         );
     }
 }

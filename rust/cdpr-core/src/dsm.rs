@@ -14,7 +14,7 @@
 use crate::error::{try_with_capacity, CdprError};
 use crate::fe_chain::FeCable;
 use crate::parallel::map_indexed;
-use crate::platform::{assemble, geometric_stiffness, platform_mass};
+use crate::platform::{assemble, assemble6, geometric_stiffness, platform_mass};
 use crate::robot::Robot;
 use crate::state::{gravity_of, CableStatics, Statics};
 use nalgebra::{ComplexField, DMatrix, Matrix3, Matrix6, Vector3};
@@ -58,12 +58,37 @@ pub struct DsmCable {
 }
 
 /// `(f(x)/x³, g(x)/x³, h(x)/x³)` with `f = 2 sin(x/2) − x cos(x/2)`,
-/// `g = (1 + x²/4) sin x − x`, `h = x cos x + (x²/4 − 1) sin x`; series for |x| < 1.
-fn fgh3<T: ComplexField<RealField = f64> + Copy>(x: T) -> (T, T, T) {
+/// `g = (1 + x²/4) sin x − x`, `h = x cos x + (x²/4 − 1) sin x`; series for |x| < 1. `trig` is
+/// [`Trig`] of `x`.
+fn fgh3<T: ComplexField<RealField = f64> + Copy>(x: T, trig: &Trig<T>) -> (T, T, T) {
     if x.modulus() < 1.0 {
         fgh3_series(x)
     } else {
-        fgh3_direct(x)
+        fgh3_direct(x, trig)
+    }
+}
+
+/// Sines and cosines of `x/2` and `x` from one evaluation at `x/2`, by the double-angle
+/// formulas (`sin x = 2 sin(x/2) cos(x/2)`, `cos x = cos²(x/2) − sin²(x/2)`): every cable DSM
+/// entry needs these four, and a complex sine or cosine costs four real transcendental calls.
+#[derive(Clone, Copy, Debug)]
+struct Trig<T> {
+    s: T,
+    c: T,
+    s1: T,
+    c1: T,
+}
+
+impl<T: ComplexField<RealField = f64> + Copy> Trig<T> {
+    fn new(x: T) -> Self {
+        let half = x * T::from_real(0.5);
+        let (s, c) = (half.sin(), half.cos());
+        Trig {
+            s,
+            c,
+            s1: T::from_real(2.0) * s * c,
+            c1: c * c - s * s,
+        }
     }
 }
 
@@ -91,11 +116,9 @@ fn fgh3_series<T: ComplexField<RealField = f64> + Copy>(x: T) -> (T, T, T) {
 }
 
 /// Closed forms of [`fgh3`] (cancellation ~eps/|x|², fine for |x| ≥ 1).
-fn fgh3_direct<T: ComplexField<RealField = f64> + Copy>(x: T) -> (T, T, T) {
-    let half = x * T::from_real(0.5);
+fn fgh3_direct<T: ComplexField<RealField = f64> + Copy>(x: T, trig: &Trig<T>) -> (T, T, T) {
     let x3 = x * x * x;
-    let (s, c) = (half.sin(), half.cos());
-    let (s1, c1) = (x.sin(), x.cos());
+    let Trig { s, c, s1, c1 } = *trig;
     let x2q = x * x * T::from_real(0.25);
     (
         (s * T::from_real(2.0) - x * c) / x3,
@@ -104,12 +127,12 @@ fn fgh3_direct<T: ComplexField<RealField = f64> + Copy>(x: T) -> (T, T, T) {
     )
 }
 
-/// `x / sin x`, 1 at 0.
-fn x_over_sin<T: ComplexField<RealField = f64> + Copy>(x: T) -> T {
+/// `x / sin x` from `sin x`, 1 at 0.
+fn x_over<T: ComplexField<RealField = f64> + Copy>(x: T, sin: T) -> T {
     if x.modulus() == 0.0 {
         T::one()
     } else {
-        x / x.sin()
+        x / sin
     }
 }
 
@@ -201,19 +224,20 @@ impl DsmCable {
 
     /// The DSM entries for a (possibly complex) frequency parameter `x` = ω̄, EA* and T*.
     fn entries<T: ComplexField<RealField = f64> + Copy>(&self, x: T, ea: T, t: T) -> CableDsm<T> {
-        let (f3, g3, h3) = fgh3(x);
+        let trig = Trig::new(x);
+        let (f3, g3, h3) = fgh3(x, &trig);
         let lam2 = T::from_real(self.lambda2) * ea / T::from_real(self.ea);
         let half = x * T::from_real(0.5);
-        let den = half.cos() + lam2 * f3;
+        let den = trig.c + lam2 * f3;
         let axial = ea / T::from_real(self.le);
         let tl = t / T::from_real(self.l);
-        let xs2 = x_over_sin(half);
+        let xs2 = x_over(half, trig.s);
         let ql_t = T::from_real(self.q * self.l / self.tension);
         CableDsm {
-            ka: axial * half.cos() / den,
+            ka: axial * trig.c / den,
             kapsi: -axial * ql_t * x * x * f3 / (T::from_real(2.0) * den),
-            kww: tl * xs2 * (x.cos() + lam2 * g3) / den,
-            kvv: tl * x_over_sin(x) * x.cos(),
+            kww: tl * xs2 * (trig.c1 + lam2 * g3) / den,
+            kvv: tl * x_over(x, trig.s1) * trig.c1,
             k24: tl * xs2 * (lam2 * h3 - T::one()) / den,
         }
     }
@@ -263,7 +287,7 @@ impl DsmCable {
     pub fn free_free(&self, omega: f64) -> nalgebra::Matrix6<f64> {
         let e = self.local(omega);
         let x = self.omega_bar(omega);
-        let kv13 = -self.tension / self.l * x_over_sin(x);
+        let kv13 = -self.tension / self.l * x_over(x, x.sin());
         let (ca, na, va) = (0, 1, 2); // A: chord, normal, out-of-plane
         let (cb, nb, vb) = (3, 4, 5); // B: chord, normal, out-of-plane
         let mut k = nalgebra::Matrix6::zeros();
@@ -417,6 +441,26 @@ impl RobotDsm {
             .iter()
             .map(|c| c.world(&c.local_damped(omega, damping)));
         self.assemble_iter(omega, blocks)
+    }
+
+    /// [`RobotDsm::matrix_damped`] in a fixed 6×6 matrix, without heap storage (a point
+    /// platform's 3×3 in the upper-left block, the identity in the lower-right one, as
+    /// [`crate::platform::assemble6`]).
+    #[must_use]
+    pub fn matrix_damped6(&self, omega: f64, damping: &Damping) -> Matrix6<Complex64> {
+        let blocks = self
+            .cables
+            .iter()
+            .map(|c| c.world(&c.local_damped(omega, damping)));
+        let mut k = assemble6(self.rigid, blocks.zip(&self.levers), &self.k_geo);
+        let w2 = omega * omega;
+        let n = self.dof();
+        for j in 0..n {
+            for i in 0..n {
+                k[(i, j)] -= Complex64::new(self.mass[(i, j)] * w2, 0.0);
+            }
+        }
+        k
     }
 
     /// `(log |det K_R|, arg det K_R)` of the damped robot DSM (no overflow, unlike det).
@@ -692,18 +736,22 @@ impl DsmModel {
         damping.check()?;
         let n = self.dsm.dof();
         let mut out = try_with_capacity("omegas", omegas.len().checked_mul(n * n))?;
+        // Fixed-size matrices on the stack: no heap storage per frequency.
         let ms = map_indexed(omegas.len(), parallel, |k| {
-            let m = self.dsm.matrix_damped(omegas[k], damping);
+            let m = self.dsm.matrix_damped6(omegas[k], damping);
             if inverse {
-                m.try_inverse().unwrap_or_else(|| {
-                    DMatrix::from_element(n, n, Complex64::new(f64::NAN, f64::NAN))
-                })
+                m.try_inverse()
+                    .unwrap_or_else(|| Matrix6::from_element(Complex64::new(f64::NAN, f64::NAN)))
             } else {
                 m
             }
         })?;
         for m in &ms {
-            push_row_major(&mut out, m);
+            for i in 0..n {
+                for j in 0..n {
+                    out.push(m[(i, j)]);
+                }
+            }
         }
         Ok(out)
     }
@@ -1001,7 +1049,7 @@ mod tests {
 
     /// Δ_s/ω̄³ = cos(ω̄/2) + λ² f(ω̄)/ω̄³, entire in ω̄: its zeros are the symmetric modes.
     fn delta(l2: f64, x: f64) -> f64 {
-        (0.5 * x).cos() + l2 * fgh3(x).0
+        (0.5 * x).cos() + l2 * fgh3(x, &Trig::new(x)).0
     }
 
     /// Root of Δ_s in [a, b] by bisection to 1e-13.
@@ -1131,13 +1179,13 @@ mod tests {
     #[test]
     fn series_and_direct_forms_agree_at_the_switch() {
         for x in [0.5f64, 0.9, 1.0, 1.1] {
-            let (a, b) = (fgh3_series(x), fgh3_direct(x));
+            let (a, b) = (fgh3_series(x), fgh3_direct(x, &Trig::new(x)));
             // The direct forms lose ~eps/x² to cancellation; the series truncates below 1e-20.
             for (u, v) in [(a.0, b.0), (a.1, b.1), (a.2, b.2)] {
                 assert!((u - v).abs() <= 1e-14, "x = {x}: {u} vs {v}");
             }
             let z = Complex64::new(x, 0.3);
-            let (c, d) = (fgh3_series(z), fgh3_direct(z));
+            let (c, d) = (fgh3_series(z), fgh3_direct(z, &Trig::new(z)));
             assert!((c.0 - d.0).norm() <= 1e-14 && (c.1 - d.1).norm() <= 1e-14);
         }
     }

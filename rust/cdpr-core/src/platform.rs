@@ -10,7 +10,7 @@
 //! blocks, minus `ω² M_p`) are the same assembly with different blocks.
 
 use crate::robot::{skew, Pose, Robot};
-use nalgebra::{ComplexField, DMatrix, Matrix3, Vector3};
+use nalgebra::{ComplexField, DMatrix, Matrix3, Matrix6, Vector3};
 
 /// Geometric stiffness of the rotation block [N m/rad]:
 /// `−Σ [f_i]× [r_i]× − [f_ext]× [c]×` for cable forces `f_i` on the platform at levers `r_i`
@@ -39,7 +39,20 @@ pub fn assemble<'a, T: ComplexField<RealField = f64> + Copy>(
     k_geo: &Matrix3<f64>,
 ) -> DMatrix<T> {
     let n = if rigid { 6 } else { 3 };
-    let mut k = DMatrix::<T>::zeros(n, n);
+    let k = assemble6(rigid, blocks_and_levers, k_geo);
+    DMatrix::from_fn(n, n, |i, j| k[(i, j)])
+}
+
+/// [`assemble`] into a fixed 6×6 matrix, without heap storage: a point platform's 3×3 in the
+/// upper-left block and the identity in the lower-right one (so that the inverse, the
+/// determinant and the factorisations of the 6×6 are those of the 3×3, extended by 1).
+#[must_use]
+pub fn assemble6<'a, T: ComplexField<RealField = f64> + Copy>(
+    rigid: bool,
+    blocks_and_levers: impl IntoIterator<Item = (Matrix3<T>, &'a Vector3<f64>)>,
+    k_geo: &Matrix3<f64>,
+) -> Matrix6<T> {
+    let mut k = Matrix6::<T>::zeros();
     for (kb, r) in blocks_and_levers {
         let mut b00 = k.fixed_view_mut::<3, 3>(0, 0);
         b00 += kb;
@@ -53,9 +66,11 @@ pub fn assemble<'a, T: ComplexField<RealField = f64> + Copy>(
             b11 -= rx * kb * rx;
         }
     }
+    let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
     if rigid {
-        let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
         b11 += k_geo.map(T::from_real);
+    } else {
+        b11.fill_with_identity();
     }
     k
 }
