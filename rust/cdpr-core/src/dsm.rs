@@ -14,7 +14,7 @@
 use crate::error::{try_with_capacity, CdprError};
 use crate::fe_chain::FeCable;
 use crate::parallel::map_indexed;
-use crate::platform::{assemble, assemble6, geometric_stiffness, platform_mass};
+use crate::platform::{add_cable, add_platform, assemble, geometric_stiffness, platform_mass};
 use crate::robot::Robot;
 use crate::state::{gravity_of, CableStatics, Statics};
 use nalgebra::{ComplexField, DMatrix, Matrix3, Matrix6, Vector3};
@@ -133,6 +133,24 @@ fn x_over<T: ComplexField<RealField = f64> + Copy>(x: T, sin: T) -> T {
         T::one()
     } else {
         x / sin
+    }
+}
+
+/// Principal square root of `z`, by `t = √((|z| + |Re z|)/2)` (Kahan's form, no cancellation)
+/// with `|z|` as `√(a² + b²)` where that cannot overflow or underflow (the frequency parameters
+/// here are far inside), the library's polar form (`hypot`, `atan2`, sine and cosine) elsewhere.
+fn csqrt(z: Complex64) -> Complex64 {
+    let (a, b) = (z.re, z.im);
+    let big = a.abs().max(b.abs());
+    if !(big > 1e-150 && big < 1e150) {
+        return z.sqrt();
+    }
+    let r = (a * a + b * b).sqrt();
+    let t = (0.5 * (r + a.abs())).sqrt();
+    if a >= 0.0 {
+        Complex64::new(t, b / (2.0 * t))
+    } else {
+        Complex64::new(b.abs() / (2.0 * t), t.copysign(b))
     }
 }
 
@@ -258,25 +276,23 @@ impl DsmCable {
             Complex64::new(self.tension, 0.0)
         };
         let inertia = Complex64::new(self.mass * omega * omega, -damping.viscous * omega);
-        let x = (inertia / t).sqrt() * self.l;
+        let x = csqrt(inertia / t) * self.l;
         self.entries(x, Complex64::new(self.ea, 0.0) * eta, t)
     }
 
-    /// 3×3 world-frame DSM at B (A clamped) from the entries.
+    /// 3×3 world-frame DSM at B (A clamped) from the entries:
+    /// `K_a e_c e_cᵀ + K_aψ (e_c e_nᵀ + e_n e_cᵀ) + K_ww e_n e_nᵀ + K_vv e_v e_vᵀ`, the real
+    /// outer products of the frame's columns times the (possibly complex) entries.
     pub fn world<T: ComplexField<RealField = f64> + Copy>(&self, e: &CableDsm<T>) -> Matrix3<T> {
-        let kb = Matrix3::new(
-            e.ka,
-            e.kapsi,
-            T::zero(),
-            e.kapsi,
-            e.kww,
-            T::zero(),
-            T::zero(),
-            T::zero(),
-            e.kvv,
-        );
-        let r = self.frame.map(T::from_real);
-        r * kb * r.transpose()
+        let f = &self.frame;
+        Matrix3::from_fn(|i, j| {
+            let (ci, ni, vi) = (f[(i, 0)], f[(i, 1)], f[(i, 2)]);
+            let (cj, nj, vj) = (f[(j, 0)], f[(j, 1)], f[(j, 2)]);
+            e.ka * T::from_real(ci * cj)
+                + e.kapsi * T::from_real(ci * nj + ni * cj)
+                + e.kww * T::from_real(ni * nj)
+                + e.kvv * T::from_real(vi * vj)
+        })
     }
 
     /// Free–free 6×6 DSM of the cable in its chord frame, DOF order
@@ -446,21 +462,26 @@ impl RobotDsm {
     /// [`RobotDsm::matrix_damped`] in a fixed 6×6 matrix, without heap storage (a point
     /// platform's 3×3 in the upper-left block, the identity in the lower-right one, as
     /// [`crate::platform::assemble6`]).
+    ///
+    /// The assembly is linear in the cable blocks and its lever terms are real, so the real
+    /// and imaginary parts are assembled apart, in real arithmetic.
     #[must_use]
     pub fn matrix_damped6(&self, omega: f64, damping: &Damping) -> Matrix6<Complex64> {
-        let blocks = self
-            .cables
-            .iter()
-            .map(|c| c.world(&c.local_damped(omega, damping)));
-        let mut k = assemble6(self.rigid, blocks.zip(&self.levers), &self.k_geo);
+        let (mut re, mut im) = (Matrix6::<f64>::zeros(), Matrix6::<f64>::zeros());
+        for (c, r) in self.cables.iter().zip(&self.levers) {
+            let kb = c.world(&c.local_damped(omega, damping));
+            add_cable(&mut re, self.rigid, &kb.map(|z| z.re), r);
+            add_cable(&mut im, self.rigid, &kb.map(|z| z.im), r);
+        }
+        add_platform(&mut re, self.rigid, &self.k_geo);
         let w2 = omega * omega;
         let n = self.dof();
         for j in 0..n {
             for i in 0..n {
-                k[(i, j)] -= Complex64::new(self.mass[(i, j)] * w2, 0.0);
+                re[(i, j)] -= self.mass[(i, j)] * w2;
             }
         }
-        k
+        re.zip_map(&im, Complex64::new)
     }
 
     /// `(log |det K_R|, arg det K_R)` of the damped robot DSM (no overflow, unlike det).

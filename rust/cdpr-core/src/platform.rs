@@ -54,25 +54,45 @@ pub fn assemble6<'a, T: ComplexField<RealField = f64> + Copy>(
 ) -> Matrix6<T> {
     let mut k = Matrix6::<T>::zeros();
     for (kb, r) in blocks_and_levers {
-        let mut b00 = k.fixed_view_mut::<3, 3>(0, 0);
-        b00 += kb;
-        if rigid {
-            let rx = skew(r).map(T::from_real);
-            let mut b01 = k.fixed_view_mut::<3, 3>(0, 3);
-            b01 -= kb * rx;
-            let mut b10 = k.fixed_view_mut::<3, 3>(3, 0);
-            b10 += rx * kb;
-            let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
-            b11 -= rx * kb * rx;
-        }
+        add_cable(&mut k, rigid, &kb, r);
     }
+    add_platform(&mut k, rigid, k_geo);
+    k
+}
+
+/// Add one cable's `G_iᵀ K_i G_i` (world block `kb` at lever `r`) to a 6×6 [`assemble6`] sum.
+pub fn add_cable<T: ComplexField<RealField = f64> + Copy>(
+    k: &mut Matrix6<T>,
+    rigid: bool,
+    kb: &Matrix3<T>,
+    r: &Vector3<f64>,
+) {
+    let mut b00 = k.fixed_view_mut::<3, 3>(0, 0);
+    b00 += kb;
+    if rigid {
+        let rx = skew(r).map(T::from_real);
+        let mut b01 = k.fixed_view_mut::<3, 3>(0, 3);
+        b01 -= kb * rx;
+        let mut b10 = k.fixed_view_mut::<3, 3>(3, 0);
+        b10 += rx * kb;
+        let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
+        b11 -= rx * kb * rx;
+    }
+}
+
+/// Finish a 6×6 [`assemble6`] sum: the geometric term of a rigid platform, or a point
+/// platform's identity padding.
+pub fn add_platform<T: ComplexField<RealField = f64> + Copy>(
+    k: &mut Matrix6<T>,
+    rigid: bool,
+    k_geo: &Matrix3<f64>,
+) {
     let mut b11 = k.fixed_view_mut::<3, 3>(3, 3);
     if rigid {
         b11 += k_geo.map(T::from_real);
     } else {
         b11.fill_with_identity();
     }
-    k
 }
 
 /// Platform mass matrix about the reference point `p` (docs/dynamics.md#platform-mass-matrix),
