@@ -274,7 +274,7 @@ def small_result() -> W.SweepResult:
         data={
             "tensions": np.array([[1.0, 2.0], [np.nan, np.nan], [3.0, 4.5], [np.nan, np.nan]]),
             "max_lambda2": np.array([0.1, np.nan, 0.2, np.nan]),
-            "frequency_status": np.array([0.0, 4.0, 0.0, 2.0]),
+            "frequency_status": np.array([0, 4, 0, 2], dtype=np.int32),
         },
         grid_shape=(2, 1, 2),
         axes={"x": np.array([-0.5, 0.5]), "y": np.array([0.0]), "z": np.array([1.0, 1.5])},
@@ -437,3 +437,21 @@ def test_load_file_garbage_is_named(tmp_path: Path) -> None:
         W.SweepResult.load_file(tmp_path / "missing.npz")
     with field_error(InvalidInputError, "path", r"expected a \.npz or \.nc file name"):
         W.SweepResult.load_file(tmp_path / "good.txt")
+
+
+def test_status_columns_are_integers_in_memory_and_old_float_files_still_load(tmp_path):
+    """``*_status`` columns are int32 in memory as in files; an ``.npz`` of an older version,
+    which kept them as whole floats, loads as int32, and a non-integral code is refused."""
+    res = small_result()
+    path = res.save(tmp_path / "new.npz")
+    with np.load(path) as z:
+        fields = {k: z[k] for k in z.files}
+    assert fields["data_frequency_status"].dtype == np.int32
+    old = dict(fields, data_frequency_status=np.array([0.0, 4.0, 0.0, 2.0]))
+    np.savez(tmp_path / "old.npz", **old)
+    back = W.SweepResult.load_file(tmp_path / "old.npz")
+    assert back.data["frequency_status"].dtype == np.int32
+    np.testing.assert_array_equal(back.data["frequency_status"], [0, 4, 0, 2])
+    np.savez(tmp_path / "bad.npz", **dict(fields, data_frequency_status=np.array([0, 4.5, 0, 2])))
+    with pytest.raises(InvalidInputError, match="frequency_status"):
+        W.SweepResult.load_file(tmp_path / "bad.npz")

@@ -166,6 +166,8 @@ def test_first_platform_frequency_is_the_first_platform_mode(robots, name, box):
         checked += 1
     assert checked >= 4
     assert (res.data["platform_frequency_status"][res.success] == 0).all()
+    for key in [k for k in res.data if k.endswith("_status")]:
+        assert res.data[key].dtype == np.int32, key  # status codes, integers in memory too
     assert np.isnan(fp[~res.success]).all() and np.isnan(near[~res.success]).all()
 
 

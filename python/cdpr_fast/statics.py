@@ -1410,27 +1410,37 @@ def _bound_cables(robot: Robot, message: str) -> dict[str, set[str]]:
     return found
 
 
-def _outside_hull(exit_points: FloatArray, position: FloatArray) -> str | None:
+def _outside_hull(exit_points: FloatArray, positions: FloatArray) -> list[str | None]:
+    """For each position ``(n, 3)``, why it lies outside the exit points' hull, or None.
+
+    The hull is the exit points' convex hull, or their footprint in x, y when they lie in a
+    layer (:data:`SLAB_RATIO`); one triangulation serves every position.
+    """
     from scipy.spatial import Delaunay, QhullError
 
+    n = positions.shape[0]
     centred = exit_points - exit_points.mean(axis=0)
     sv = np.linalg.svd(centred, compute_uv=False)
     flat = sv.size < 3 or sv[-1] < SLAB_RATIO * sv[0]
-    points, where = (exit_points[:, :2], position[:2]) if flat else (exit_points, position)
+    points, where = (exit_points[:, :2], positions[:, :2]) if flat else (exit_points, positions)
     try:
         inside = Delaunay(points).find_simplex(where) >= 0
     except (QhullError, ValueError):  # collinear or too few exit points: no hull to speak of
-        return None
-    if inside:
-        return None
-    xyz = ", ".join(f"{v:.6g}" for v in position)
-    if flat:
-        return (
+        return [None] * n
+    out: list[str | None] = []
+    for k in range(n):
+        if inside[k]:
+            out.append(None)
+            continue
+        xyz = ", ".join(f"{v:.6g}" for v in positions[k])
+        out.append(
             f"the position ({xyz}) m is outside the exit points' footprint (their convex hull "
             "in x, y): every cable pulls towards its exit point, so they cannot balance the "
             "weight there"
+            if flat
+            else f"the position ({xyz}) m is outside the convex hull of the exit points"
         )
-    return f"the position ({xyz}) m is outside the convex hull of the exit points"
+    return out
 
 
 def infeasibility_reasons(
@@ -1479,40 +1489,66 @@ def infeasibility_reasons(
     am = np.ascontiguousarray(np.broadcast_to(am, (n,)))
     names = list(robot.cable_names)
     a = robot.exit_points
-    relaxed = robot.with_cable_properties(tension_max=np.inf)
-    out = _core.inverse_statics(
-        core_robot(relaxed),
-        np.ascontiguousarray(p),
-        w,
-        am,
-        model=model,
-        parallel=True,
-        threads=None,
-    )
+    bounds = [_bound_cables(robot, msg) for msg in messages]
+    # The second solve without upper bounds, only where the core's message names one: its
+    # certificate of infeasibility (the bound it could not meet and the active ones) holds
+    # without the upper bounds otherwise.
+    upper = np.array(
+        [
+            bool(bd["tension_max"]) or "tension_max" in msg
+            for bd, msg in zip(bounds, messages, strict=True)
+        ],
+        dtype=bool,
+    ).reshape(n)
+    status = np.full(n, -1, np.int32)
+    tensions_exit = np.full((n, robot.m), np.nan)
+    if upper.any():
+        relaxed = robot.with_cable_properties(tension_max=np.inf)
+        out = _core.inverse_statics(
+            core_robot(relaxed),
+            np.ascontiguousarray(p[upper]),
+            np.ascontiguousarray(w[upper]),
+            np.ascontiguousarray(am[upper]),
+            model=model,
+            parallel=True,
+            threads=None,
+        )
+        status[upper] = out["status"]
+        tensions_exit[upper] = out["tensions_exit"]
+    # Everything per pose that is arithmetic, for all poses at once; the loop only words it.
+    b = np.einsum("nij,mj->nmi", Rotation.from_rotvec(p[:, 3:]).as_matrix(), robot.attachments)
+    b += p[:, None, :3]
+    above = b[:, :, 2] >= a[None, :, 2]
+    hull = _outside_hull(a, p[:, :3]) if n else []
+    if model == "catenary" and n:
+        span = np.hypot(a[None, :, 0] - b[:, :, 0], a[None, :, 1] - b[:, :, 1])
+        knees = KNEE_MARGIN * inextensible_knee(
+            span.ravel(),
+            (a[None, :, 2] - b[:, :, 2]).ravel(),
+            np.tile(robot.weight_per_length, n),
+        ).reshape(n, robot.m)
     reasons: list[list[str]] = []
     for k in range(n):
         found: list[str] = []
-        bound = _bound_cables(robot, messages[k])
+        bound = bounds[k]
         named = bound["tension_min"] | bound["tension_max"]
-        b = Rotation.from_rotvec(p[k, 3:]).apply(np.array(robot.attachments)) + p[k, :3]
-        above = b[:, 2] >= a[:, 2]
-        if above.all():
+        if above[k].all():
             found.append(
                 "every attachment is at or above its exit point: no cable can pull the "
                 "platform up against its weight"
             )
         else:
-            for i in np.flatnonzero(above):
+            for i in np.flatnonzero(above[k]):
                 if names[i] in named:
                     found.append(
-                        f"cable {names[i]!r} pulls down: its attachment (z = {b[i, 2]:.6g} m) "
+                        f"cable {names[i]!r} pulls down: its attachment (z = {b[k, i, 2]:.6g} m) "
                         f"is at or above its exit point (z = {a[i, 2]:.6g} m)"
                     )
-        hull = _outside_hull(a, p[k, :3])
-        if hull is not None:
-            found.append(hull)
-        if out["status"][k] == STATUS_OK:
-            tau_a = out["tensions_exit"][k]
+        outside = hull[k]
+        if outside is not None:
+            found.append(outside)
+        if status[k] == STATUS_OK:
+            tau_a = tensions_exit[k]
             over = np.flatnonzero(tau_a > robot.tension_max)
             if over.size:
                 found.append(
@@ -1522,11 +1558,10 @@ def infeasibility_reasons(
                         for i in over
                     )
                 )
-        elif "tension_max" in messages[k] or bound["tension_max"]:
+        elif upper[k]:
             found.append("it stays infeasible without the tension_max bounds")
         if model == "catenary":
-            span = np.hypot(*(a[:, :2] - b[:, :2]).T)
-            knee = KNEE_MARGIN * inextensible_knee(span, a[:, 2] - b[:, 2], robot.weight_per_length)
+            knee = knees[k]
             raised = [
                 i
                 for i in range(robot.m)

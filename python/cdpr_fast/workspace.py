@@ -239,7 +239,7 @@ def _sweep_fields_npz(z: Any) -> dict[str, Any]:
         "poses": z["poses"],
         "status": z["status"],
         "messages": z["messages"].tolist(),
-        "data": {k[5:]: z[k] for k in z.files if k.startswith("data_")},
+        "data": {k[5:]: _status_column(k[5:], z[k]) for k in z.files if k.startswith("data_")},
         "grid_shape": z["grid_shape"].tolist(),
         "axes": {k[5:]: z[k] for k in z.files if k.startswith("axis_")},
         "cable_names": z["cable_names"].tolist(),
@@ -259,6 +259,15 @@ _NPZ_KEYS = (
 )
 
 
+def _status_column(key: str, arr: NDArray[Any]) -> NDArray[Any]:
+    """A ``*_status`` column as int32 (a file of an older version may hold whole floats)."""
+    if not key.endswith("_status") or arr.dtype.kind in "iu":
+        return arr.astype(np.int32) if key.endswith("_status") else arr
+    if arr.dtype.kind == "f" and np.all(np.isfinite(arr)) and np.all(arr == np.round(arr)):
+        return arr.astype(np.int32)
+    raise KeyError(f"{key!r}: expected integer status codes, got {arr.dtype}")
+
+
 def _sweep_fields_nc(ds: Any) -> dict[str, Any]:
     """The fields of a :class:`SweepResult` from an ``xarray.Dataset``, unchecked."""
     from .datasets import robot_of
@@ -274,9 +283,7 @@ def _sweep_fields_nc(ds: Any) -> dict[str, Any]:
     for k, v in ds.data_vars.items():
         if k in ("status", "poses", "messages"):
             continue
-        arr = np.asarray(v.values)
-        if str(k).endswith("_status") and arr.dtype.kind in "iu":
-            arr = arr.astype(np.float64)  # int32 in the file, float64 in SweepResult.data
+        arr = _status_column(str(k), np.asarray(v.values))
         data[str(k)] = arr.reshape(n, -1) if "cable" in v.dims else arr.reshape(n)
     poses = np.asarray(ds["poses"].values).reshape(n, -1)
     if poses.shape[1] == 3:  # a point platform: no rotation components in the file
@@ -346,7 +353,7 @@ def _checked_sweep_fields(path: Path, f: dict[str, Any]) -> dict[str, Any]:
     names = f["cable_names"]
     if not (isinstance(names, list) and names and all(isinstance(c, str) for c in names)):
         raise _not_a_sweep(path, "cable_names: expected strings")
-    data: dict[str, FloatArray] = {}
+    data: dict[str, NDArray[Any]] = {}
     for key, value in f["data"].items():
         arr = np.asarray(value)
         shapes = ((n,), (n, len(names)))
@@ -424,7 +431,7 @@ class SweepResult:
     poses: FloatArray
     status: NDArray[np.int32]
     messages: list[str]
-    data: dict[str, FloatArray]
+    data: dict[str, NDArray[Any]]
     grid_shape: tuple[int, ...] = ()
     axes: dict[str, FloatArray] = field(default_factory=dict)
     cable_names: tuple[str, ...] = ()
@@ -741,14 +748,14 @@ def _run_chunk(
         out["first_platform_frequency_dsm"] = omega_p * hz
         out["cable_modes_near_first_platform_mode"] = near
         # Where no DSM was built, the frequencies' status says why (as frequency_status).
-        out["platform_frequency_status"] = np.where(ok, p_status, freq_status).astype(np.float64)
+        out["platform_frequency_status"] = np.where(ok, p_status, freq_status).astype(np.int32)
     if flags["frequency"]:
         out["first_frequency_dsm"] = omega_dsm * hz
         out["first_frequency_spring"] = omega_spring * hz
         out["first_frequency_sag_static"] = omega_sag * hz
         out["clamped_cable_modes_below_sag_static"] = cable_modes
-        out["frequency_status"] = freq_status.astype(np.float64)
-    out["pose_error_status"] = out["pose_error_status"].astype(np.float64)
+        out["frequency_status"] = np.asarray(freq_status).astype(np.int32)
+    out["pose_error_status"] = np.asarray(out["pose_error_status"]).astype(np.int32)
     return out
 
 
@@ -881,7 +888,7 @@ def sweep(
             if report is not None:
                 report(i + 1, len(bounds))
     m = robot.m
-    data: dict[str, FloatArray] = {}
+    data: dict[str, NDArray[Any]] = {}
     for key in parts[0]:
         if key in ("status", "messages"):
             continue
