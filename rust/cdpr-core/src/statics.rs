@@ -130,11 +130,13 @@ fn taut_catenary(x: f64, z: f64, weight: f64, ea: f64, tau: f64) -> Option<(f64,
         let trial = next?;
         lu -= h * step;
         (t, dt, mu, a) = trial;
-        if (h * step).abs() <= 1e-10 {
+        // A start, not an answer: Newton's quadratic convergence has ln u within ~1e-10 of
+        // the root after a step this small, and the 3×3 iteration finishes it.
+        if (h * step).abs() <= 1e-5 {
             break;
         }
     }
-    if (t - tau).abs() > 1e-6 * tau {
+    if (t - tau).abs() > 1e-4 * tau {
         return None;
     }
     let u = lu.exp();
