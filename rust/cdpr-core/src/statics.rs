@@ -1297,6 +1297,90 @@ pub fn is_stable(robot: &Robot, st: &Statics) -> Result<bool, CdprError> {
 mod tests {
     use super::*;
 
+    /// The bound-constrained QP of the sag-free tension distribution, solved by the
+    /// closed-form `min_norm_bounds` and by the QR-based `min_norm`, at 600 poses of R8 and
+    /// CoGiRo spread over and beyond their workspaces (outside the frame, near its edges, with
+    /// rotations up to 0.4 rad): where the bound form accepts a problem, both take the same
+    /// steps (same active set or same infeasibility certificate) and agree to 5e-13 of the
+    /// largest tension (measured 6.3e-14). On the workspace boundary the active normals become
+    /// nearly dependent; there the bound form must decline (and the QR solver take over)
+    /// rather than return a drifted point, so every accepted solution is also checked against
+    /// its own bounds to 1e-9 N.
+    #[test]
+    fn bound_form_qp_matches_the_qr_solver_on_robot_poses() {
+        use crate::qp::{dense_bounds, min_norm, min_norm_bounds, Bound};
+        use crate::robot::examples::{cogiro, r8};
+        let mut state = 99u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut accepted, mut infeasible, mut declined) = (0, 0, 0);
+        let mut worst: f64 = 0.0;
+        for (robot, half, top) in [(r8(0.1), 2.6, 3.0), (cogiro(), 9.0, 5.5)] {
+            for _ in 0..300 {
+                let p = Vector3::new(
+                    half * (2.0 * next() - 1.0),
+                    half * (2.0 * next() - 1.0),
+                    top * (1.1 * next() - 0.05),
+                );
+                let r = Vector3::new(0.8 * next() - 0.4, 0.8 * next() - 0.4, 0.8 * next() - 0.4);
+                let Ok(pose) = Pose::new(p, r) else { continue };
+                let Ok(geo) = geometry(&robot, &pose) else {
+                    continue;
+                };
+                let m = robot.m();
+                let mut a = DMatrix::zeros(wrench_rows(&robot), m);
+                for (i, g) in geo.iter().enumerate() {
+                    set_column(&mut a, i, &column(&robot, &(-g.dir), &g.lever));
+                }
+                let b = -scaled_wrench(&robot, &external_wrench(&robot, &pose, &Load::default()));
+                let mut bounds = Vec::new();
+                for (i, c) in robot.cables().iter().enumerate() {
+                    bounds.push(Bound {
+                        var: i,
+                        coef: 1.0,
+                        d: c.tension_min,
+                    });
+                    bounds.push(Bound {
+                        var: i,
+                        coef: -1.0,
+                        d: -c.tension_max,
+                    });
+                }
+                let (c, d) = dense_bounds(&bounds, m);
+                let general = min_norm(&a, &b, &c, &d);
+                let Some(fast) = min_norm_bounds(&a, &b, &bounds) else {
+                    declined += 1;
+                    continue;
+                };
+                match (general, fast) {
+                    (Ok(g), Ok(f)) => {
+                        accepted += 1;
+                        assert_eq!(g.active, f.active);
+                        worst = worst.max((&g.y - &f.y).amax() / g.y.amax());
+                        for k in &bounds {
+                            assert!(k.coef * f.y[k.var] - k.d > -1e-9, "bound drifted");
+                        }
+                    }
+                    (Err(g), Err(f)) => {
+                        infeasible += 1;
+                        assert_eq!(g, f);
+                    }
+                    (g, f) => panic!("general {g:?}, bound form {f:?} at {pose:?}"),
+                }
+            }
+        }
+        assert!(worst < 5e-13, "worst {worst}");
+        // Both kinds occur (measured 81 solved, 519 infeasible, none declined).
+        assert!(
+            accepted > 50 && infeasible > 100,
+            "{accepted} {infeasible} {declined}"
+        );
+    }
+
     /// A curve point reaches B with the asked tension, and its tangent is the derivative of
     /// `(fx, fz, l0)` along the force curve (central differences of neighbouring points).
     fn check_curve_point(x: f64, z: f64, weight: f64, ea: f64, tau: f64) {
