@@ -20,6 +20,10 @@ statics_slsqp
 dsm_numpy
     The robot dynamic stiffness matrix, the Wittrick–Williams counts and the bisection search
     for the natural frequencies, in NumPy.
+pulley_scipy
+    One cable over a swivelling exit pulley, straight (closed form) or as an elastic catenary
+    (inverse and forward solves with ``scipy.optimize.root``); no core counterpart yet, checked
+    by ``tests/test_pulley_oracle.py`` against its own limits.
 moorpy_harness
     MoorPy (a mooring-line library) as a black-box peer: its single-line ``catenary`` and a
     whole-robot Body/Point/Line system solved by ``solveEquilibrium``.
