@@ -4,9 +4,8 @@ A reference for a model the core does not compute yet: the cable comes from the 
 swivel axis, wraps over a pulley that swivels freely about that axis, and leaves it tangentially
 at a departure point A towards its attachment B on the platform, either straight (a massless
 spring) or hanging as Irvine's elastic catenary (Irvine 1981; the end-point equations of
-:mod:`.catenary_scipy`). Pulley kinematics as in Pott 2018 (Cable-Driven Parallel Robots,
-Springer, the pulley kinematics of the standard model's extension). Nothing here imports
-cdpr_fast.
+:mod:`.catenary_scipy`). The straight cable's pulley kinematics are the textbook closed form
+(Pott 2018, Cable-Driven Parallel Robots, Springer). Nothing here imports cdpr_fast.
 
 Geometry
 --------
@@ -78,8 +77,21 @@ tension change along the wrap, no moment about the swivel axis: both are of orde
 unstrained length the winch commands, counted from D, is
 ``L0_total = r beta / (1 + tau_A/EA) + L0_free``.
 
+A consequence: with weight and a pulley together the model is not conservative (cable material
+moving between the weightless wrap and the heavy free span), so ``dF/dB`` at fixed ``L0_total``
+is not exactly symmetric; ``tests/test_pulley_oracle.py`` measures ~7e-6 of its largest entry
+for a CoGiRo-sized cable over a 0.5 m pulley with a horizontal axis, growing like ``r^2``. With
+``r = 0`` (fixed exit) or ``w = 0`` (spring over the pulley) it is symmetric.
+
+Solves
+------
 Each solve is one ``scipy.optimize.root(method="hybr")`` over the five unknowns of a cable,
-from the straight cable's kinematics and the fixed-exit catenary at its departure point.
+from the straight cable's kinematics and the fixed-exit catenary at its departure point, and is
+accepted by its residual (``RESIDUAL_TOL``), not by hybr's flag. The inverse solve finds the
+taut branch: at a given tension at B a second, longer and deeper-hanging cable exists, which is
+not sought. For a vertical swivel axis the pulley plane is vertical, so it is the catenary's
+plane and ``psi`` is the straight cable's whatever the sag; a tilted axis makes the catenary
+leave the pulley plane (B is then out of it).
 """
 
 from __future__ import annotations
