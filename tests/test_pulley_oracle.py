@@ -426,7 +426,7 @@ def test_pulley_effect_on_the_commanded_length(name, axis, capsys):
         straight = (k.free_length + r * k.beta - chord) / (1.0 + tension / EA)
         rows.append((tension, e["delta_l0"], straight))
         # The sag turns the cable at A by ~w l / tau and so changes the wrap: measured
-        # <= 0.028 r w l / tau (0.25 mm of 42.6 mm, CoGiRo-like, horizontal axis, 50 N).
+        # <= 0.028 r w l / tau (0.25 mm of 87.8 mm, CoGiRo-like, horizontal axis, 50 N).
         assert abs(e["delta_l0"] - straight) <= 0.1 * r * case["weight"] * chord / tension
         assert e["delta_l0"] > 0.0
     with capsys.disabled():
