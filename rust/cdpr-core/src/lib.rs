@@ -13,6 +13,7 @@ pub mod error;
 pub mod fe_chain;
 pub mod parallel;
 pub mod platform;
+pub mod pulley;
 pub mod qp;
 pub mod robot;
 pub mod state;

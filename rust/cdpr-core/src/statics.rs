@@ -275,6 +275,143 @@ fn curve_point(
     Ok(CurvePoint { state: st, tangent })
 }
 
+/// A point of a cable's force curve over a swivelling exit pulley (docs/pulleys.md): the
+/// swivel and wrap angles, the pulley geometry there, the catenary from the departure point A
+/// to B with tension `tau` at B, and the unstrained lengths.
+#[derive(Clone, Copy, Debug)]
+pub struct PulleyCurvePoint {
+    /// Swivel angle ψ [rad].
+    pub psi: f64,
+    /// Wrap angle β [rad].
+    pub beta: f64,
+    /// Pulley geometry at (ψ, β): centre, departure point A, tangent.
+    pub geometry: crate::pulley::PulleyGeometry,
+    /// The vertical plane of the free span, from A to B.
+    pub plane: CablePlane,
+    /// The free span's catenary (its `l0` is the free span's unstrained length).
+    pub state: State,
+    /// Unstrained length of the wrapped part, `r β/(1 + τ_A/EA)` [m].
+    pub wrapped_l0: f64,
+}
+
+impl PulleyCurvePoint {
+    /// Unstrained length counted from the exit point D (wrapped part plus free span) [m]: the
+    /// length a winch commands.
+    #[must_use]
+    pub fn total_l0(&self) -> f64 {
+        self.wrapped_l0 + self.state.cable.l0
+    }
+
+    /// Force of the cable on the platform at B, world frame [N].
+    #[must_use]
+    pub fn force_on_platform(&self) -> Vector3<f64> {
+        -self.plane.to_world(self.state.fx, self.state.fz)
+    }
+}
+
+/// The cable from the exit point `d` over `pulley` to the attachment `b` with tension `tau` at
+/// B, as an elastic catenary from the departure point A (docs/pulleys.md): the swivel and wrap
+/// angles (ψ, β) where the catenary's unit tangent at A equals the pulley's tangent `t(ψ, β)`,
+/// two conditions (B in the vertical plane through A that contains `t`, and `t`'s slope). A
+/// Newton iteration on (ψ, β) from the straight cable's closed form, its 2×2 Jacobian by
+/// forward differences (step 1e-7 rad: the iteration contracts by about that per step), each
+/// evaluation a force-curve point ([`curve_point`]) on the span A–B, warm-started.
+///
+/// # Errors
+/// [`CdprError::Infeasible`] for an attachment inside the pulley's circle or a vertical
+/// departure tangent; [`CdprError::Slack`] below the free span's lowest tension;
+/// [`CdprError::NotConverged`] if the angles do not settle.
+#[allow(clippy::too_many_arguments)]
+pub fn pulley_curve_point(
+    d: &Vector3<f64>,
+    pulley: &crate::pulley::Pulley,
+    b: &Vector3<f64>,
+    weight: f64,
+    ea: f64,
+    tau: f64,
+    opts: &SolveOptions,
+) -> Result<PulleyCurvePoint, CdprError> {
+    let straight = crate::pulley::straight(d, pulley, b)?;
+    let vertical = || CdprError::Infeasible {
+        cables: Vec::new(),
+        context: "the cable leaves the pulley vertically: no plane for its catenary".into(),
+    };
+    // Residual: the catenary's unit tangent at A, along the cable, in the two directions ⊥ t.
+    let eval = |psi: f64, beta: f64, warm: Option<(f64, f64, f64)>| {
+        let g = pulley.geometry(d, psi, beta);
+        let t = g.tangent;
+        let side = Vector3::z().cross(&t);
+        let sn = side.norm();
+        if sn <= 1e-9 {
+            return Err(vertical());
+        }
+        let p1 = side / sn;
+        let p2 = t.cross(&p1);
+        let plane = CablePlane::new(&g.departure, b)?;
+        let cp = curve_point(&plane, weight, ea, tau, warm, opts)?;
+        let s = cp.state;
+        let dir = plane.to_world(s.fx, s.fa) / s.tau_a;
+        Ok((
+            nalgebra::Vector2::new(dir.dot(&p1), dir.dot(&p2)),
+            g,
+            plane,
+            s,
+        ))
+    };
+    let (mut psi, mut beta) = (straight.psi, straight.beta);
+    let (mut r, mut g, mut plane, mut st) = eval(psi, beta, None)?;
+    let warm = |s: &State| Some((s.fx, s.fz, s.cable.l0));
+    let h = 1e-7;
+    let mut converged = r.norm() <= 1e-14;
+    for _ in 0..50 {
+        if converged {
+            break;
+        }
+        let (rp, ..) = eval(psi + h, beta, warm(&st))?;
+        let (rb, ..) = eval(psi, beta + h, warm(&st))?;
+        let jac = nalgebra::Matrix2::from_columns(&[(rp - r) / h, (rb - r) / h]);
+        let step = jac
+            .lu()
+            .solve(&(-r))
+            .ok_or_else(|| CdprError::NotConverged {
+                what: "pulley swivel and wrap angles".into(),
+                iterations: 0,
+                residual: r.norm(),
+            })?;
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..30 {
+            if let Ok(trial) = eval(psi + alpha * step[0], beta + alpha * step[1], warm(&st)) {
+                if trial.0.norm() < r.norm() {
+                    accepted = Some(trial);
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        let Some(trial) = accepted else { break };
+        psi += alpha * step[0];
+        beta += alpha * step[1];
+        (r, g, plane, st) = trial;
+        converged = r.norm() <= 1e-14 || alpha * step.norm() <= 1e-13;
+    }
+    if !(converged && r.norm() <= 1e-12) {
+        return Err(CdprError::NotConverged {
+            what: "pulley swivel and wrap angles".into(),
+            iterations: 50,
+            residual: r.norm(),
+        });
+    }
+    Ok(PulleyCurvePoint {
+        psi,
+        beta,
+        geometry: g,
+        plane,
+        state: st,
+        wrapped_l0: pulley.radius * beta / (1.0 + st.tau_a / ea),
+    })
+}
+
 fn qp_error(robot: &Robot, e: QpError, nineq_min: usize) -> CdprError {
     let cable = |j: usize| if j < nineq_min { j } else { j - nineq_min };
     let name = |j: usize| {
@@ -1296,6 +1433,182 @@ pub fn is_stable(robot: &Robot, st: &Statics) -> Result<bool, CdprError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The catenary over a swivelling pulley against the NumPy/SciPy oracle
+    /// (`tests/oracles/pulley_scipy.py::cable_inverse`, values printed to 16 digits; the oracle
+    /// solves its five equations to 1e-12 of the chord): a CoGiRo-like and an R8-like cable
+    /// over a vertical, a tilted and a horizontal swivel axis. Angles [rad], lengths and forces
+    /// (relative) to 5e-14: measured 5.1e-15, two solvers of the same equations.
+    #[test]
+    fn pulley_catenary_matches_the_oracle() {
+        use crate::pulley::Pulley;
+        let cogiro = (
+            Vector3::new(7.5, 5.5, 5.5),
+            Vector3::new(0.5, 0.3, 2.0),
+            0.05,
+            100.0,
+        );
+        let r8 = (
+            Vector3::new(2.0, 1.8, 3.0),
+            Vector3::new(0.15, 0.15, 1.15),
+            0.02,
+            30.0,
+        );
+        // axis, case → (ψ, β, total L0, wrapped L0, force on the platform, τ_A)
+        let cases = [
+            (
+                Vector3::new(0.0, 0.0, -1.0),
+                cogiro,
+                (
+                    2.502_678_668_585_906,
+                    1.151_017_445_683_041,
+                    9.402_563_032_812_907,
+                    0.057_491_434_611_551_74,
+                    [
+                        75.786_454_460_531_74,
+                        56.298_509_027_823_59,
+                        32.968_033_025_126_27,
+                    ],
+                    103.385_265_999_921_71,
+                ),
+            ),
+            (
+                Vector3::new(0.0, 0.0, -1.0),
+                r8,
+                (
+                    2.413_275_272_598_609_5,
+                    0.893_778_209_558_038_3,
+                    3.095_547_502_630_753_7,
+                    0.017_869_881_747_209_965,
+                    [
+                        18.497_341_828_185_11,
+                        16.497_629_198_111_046,
+                        16.901_969_593_302_056,
+                    ],
+                    31.799_001_421_434_273,
+                ),
+            ),
+            (
+                Vector3::new(-0.6, 0.0, -0.8),
+                cogiro,
+                (
+                    2.128_670_080_878_737_5,
+                    0.696_951_423_694_157_6,
+                    9.392_645_973_350_705,
+                    0.034_811_573_066_448_435,
+                    [
+                        75.687_083_760_725_05,
+                        56.312_369_650_613_47,
+                        33.172_011_939_731_05,
+                    ],
+                    103.408_479_101_867_95,
+                ),
+            ),
+            (
+                Vector3::new(-0.6, 0.0, -0.8),
+                r8,
+                (
+                    1.738_023_504_283_673_6,
+                    0.553_779_955_910_502,
+                    3.093_612_480_821_662_3,
+                    0.011_072_077_496_701_55,
+                    [
+                        18.458_955_638_446_26,
+                        16.493_797_458_943_72,
+                        16.947_613_463_883_78,
+                    ],
+                    31.806_330_018_390_38,
+                ),
+            ),
+            (
+                Vector3::new(1.0, 0.0, 0.0),
+                cogiro,
+                (
+                    -2.494_974_153_537_991,
+                    2.401_133_070_005_81,
+                    9.477_096_612_882_736,
+                    0.119_932_668_669_131_95,
+                    [
+                        76.309_873_742_494_84,
+                        55.662_948_611_786_58,
+                        32.839_599_894_732_33,
+                    ],
+                    103.378_697_843_048_88,
+                ),
+            ),
+            (
+                Vector3::new(1.0, 0.0, 0.0),
+                r8,
+                (
+                    -2.260_112_529_721_187,
+                    2.200_233_368_445_954_5,
+                    3.121_363_715_702_831,
+                    0.043_990_682_623_782_41,
+                    [
+                        18.714_591_431_068_6,
+                        16.344_132_219_116_858,
+                        16.811_704_540_950_03,
+                    ],
+                    31.790_243_530_169_548,
+                ),
+            ),
+        ];
+        let opts = SolveOptions::default();
+        let mut worst: f64 = 0.0;
+        for (axis, (d, b, r, tau), (psi, beta, l0, wrapped, force, tau_a)) in cases {
+            let p = Pulley::new(r, axis).unwrap();
+            let c = pulley_curve_point(&d, &p, &b, 0.981, 1e5, tau, &opts).unwrap();
+            worst = worst.max((c.psi - psi).abs()).max((c.beta - beta).abs());
+            worst = worst.max((c.total_l0() - l0).abs() / l0);
+            worst = worst.max((c.wrapped_l0 - wrapped).abs() / wrapped);
+            worst = worst.max((c.force_on_platform() - Vector3::from(force)).norm() / tau);
+            worst = worst.max((c.state.tau_a - tau_a).abs() / tau_a);
+            // The catenary's unit tangent at A is the pulley's tangent (to the solve's 1e-14).
+            let s = c.state;
+            let dir = c.plane.to_world(s.fx, s.fa) / s.tau_a;
+            assert!((dir - c.geometry.tangent).norm() < 1e-12);
+        }
+        assert!(worst < 5e-14, "worst {worst:e}");
+    }
+
+    /// A vanishing radius gives the fixed-exit force-curve point; a weightless, stiff cable
+    /// gives the straight closed form of the pulley kinematics.
+    #[test]
+    fn pulley_catenary_limits() {
+        use crate::pulley::{straight, Pulley};
+        let opts = SolveOptions::default();
+        let (d, b) = (Vector3::new(7.5, 5.5, 5.5), Vector3::new(0.5, 0.3, 2.0));
+        for axis in [Vector3::new(0.0, 0.0, -1.0), Vector3::new(-0.6, 0.0, -0.8)] {
+            let c = pulley_curve_point(
+                &d,
+                &Pulley::new(1e-9, axis).unwrap(),
+                &b,
+                0.981,
+                1e5,
+                100.0,
+                &opts,
+            )
+            .unwrap();
+            let fixed = curve_point(
+                &CablePlane::new(&d, &b).unwrap(),
+                0.981,
+                1e5,
+                100.0,
+                None,
+                &opts,
+            )
+            .unwrap();
+            // Differences of order r/l ≈ 1e-10 at r = 1e-9 m: measured 2.8e-11 relative.
+            assert!((c.total_l0() - fixed.state.cable.l0).abs() < 3e-10 * fixed.state.cable.l0);
+            assert!((c.state.fx - fixed.state.fx).abs() < 3e-10 * 100.0);
+            let p = Pulley::new(0.05, axis).unwrap();
+            let light = pulley_curve_point(&d, &p, &b, 1e-9, 1e12, 100.0, &opts).unwrap();
+            let k = straight(&d, &p, &b).unwrap();
+            // Sag of order w l²/τ ≈ 1e-9 m over ~9 m: measured 4.3e-11 rad, 2.2e-12 m.
+            assert!((light.psi - k.psi).abs() < 5e-10 && (light.beta - k.beta).abs() < 5e-10);
+            assert!((light.geometry.departure - k.geometry.departure).norm() < 5e-11);
+        }
+    }
 
     /// The bound-constrained QP of the sag-free tension distribution, solved by the
     /// closed-form `min_norm_bounds` and by the QR-based `min_norm`, at 600 poses of R8 and
