@@ -79,6 +79,39 @@ fn well_conditioned_rows(a: &DMatrix<f64>) -> bool {
     }
 }
 
+/// The equalities `a y = b` reduced to an independent set (a robot may have fewer cables than
+/// wrench rows, or dependent rows: a pose with no moment about some axis): `A' = U_rᵀ A`,
+/// `b' = U_rᵀ b` over the numerically non-zero singular values, unchanged when the rows are
+/// independent with margin ([`well_conditioned_rows`]).
+///
+/// # Errors
+/// [`QpError::Equalities`] when no row is left or the discarded part of `b` does not vanish
+/// (the wrench lies outside the cables' range).
+fn reduce_equalities(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+) -> Result<(DMatrix<f64>, DVector<f64>), QpError> {
+    if a.nrows() == 0 || well_conditioned_rows(a) {
+        return Ok((a.clone(), b.clone()));
+    }
+    let svd = a.clone().svd(true, false);
+    let u = svd.u.as_ref().ok_or(QpError::Equalities)?;
+    let smax = svd.singular_values.max();
+    let keep: Vec<usize> = (0..svd.singular_values.len())
+        .filter(|&k| svd.singular_values[k] > 1e-12 * smax)
+        .collect();
+    if keep.is_empty() {
+        return Err(QpError::Equalities);
+    }
+    let ur = u.select_columns(keep.iter());
+    let br = ur.transpose() * b;
+    let lost = (b - &ur * &br).norm();
+    if lost.is_nan() || lost > 1e-9 * b.norm().max(f64::MIN_POSITIVE) {
+        return Err(QpError::Equalities);
+    }
+    Ok((ur.transpose() * a, br))
+}
+
 /// Minimum-norm point of `{y : a y = b, c y ≥ d}` (rows of `c` are the normals `n_j`).
 ///
 /// # Errors
@@ -91,31 +124,7 @@ pub fn min_norm(
     d: &DVector<f64>,
 ) -> Result<QpSolution, QpError> {
     let n = a.ncols().max(c.ncols());
-    // Reduce the equalities to an independent set (a robot may have fewer cables than wrench
-    // rows, or dependent rows): A' = U_rᵀ A, b' = U_rᵀ b over the numerically non-zero singular
-    // values; the discarded part of b must vanish, else the wrench is out of range.
-    let (a, b) = if a.nrows() > 0 && well_conditioned_rows(a) {
-        (a.clone(), b.clone())
-    } else if a.nrows() > 0 {
-        let svd = a.clone().svd(true, false);
-        let u = svd.u.as_ref().ok_or(QpError::Equalities)?;
-        let smax = svd.singular_values.max();
-        let keep: Vec<usize> = (0..svd.singular_values.len())
-            .filter(|&k| svd.singular_values[k] > 1e-12 * smax)
-            .collect();
-        if keep.is_empty() {
-            return Err(QpError::Equalities);
-        }
-        let ur = u.select_columns(keep.iter());
-        let br = ur.transpose() * b;
-        let lost = (b - &ur * &br).norm();
-        if lost.is_nan() || lost > 1e-9 * b.norm().max(f64::MIN_POSITIVE) {
-            return Err(QpError::Equalities);
-        }
-        (ur.transpose() * a, br)
-    } else {
-        (a.clone(), b.clone())
-    };
+    let (a, b) = reduce_equalities(a, b)?;
     let (a, b) = (&a, &b);
     // Equality-constrained minimiser: y = Aᵀ (A Aᵀ)⁻¹ b.
     let y = if a.nrows() > 0 {
@@ -320,10 +329,20 @@ pub fn min_norm_bounds(
     b: &DVector<f64>,
     bounds: &[Bound],
 ) -> Option<Result<QpSolution, QpError>> {
-    let (r, n) = (a.nrows(), a.ncols());
-    if r == 0 || r > MAX_EQUALITIES || b.len() != r || bounds.iter().any(|c| c.var >= n) {
+    if a.nrows() == 0
+        || a.nrows() > MAX_EQUALITIES
+        || b.len() != a.nrows()
+        || bounds.iter().any(|c| c.var >= a.ncols())
+    {
         return None;
     }
+    // Dependent wrench rows reduced first, as the general solver does.
+    let (a, b) = match reduce_equalities(a, b) {
+        Ok(ab) => ab,
+        Err(e) => return Some(Err(e)),
+    };
+    let (a, b) = (&a, &b);
+    let (r, n) = (a.nrows(), a.ncols());
     let mut free = vec![true; n];
     let full = free_gram(a, &free)?;
     let pad = |v: &DVector<f64>| Vec6::from_fn(|i, _| if i < r { v[i] } else { 0.0 });
@@ -515,8 +534,9 @@ mod tests {
     /// matrices (3 or 6 rows, 4 to 12 columns) with lower and upper bounds of random scale,
     /// feasible and not. Where the bound form accepts a problem it must take the same steps:
     /// the same active set and violated constraint, the minimiser and multipliers to 1e-12
-    /// relative (measured 1.3e-13 over these 400 problems, 145 solved and 210 infeasible, none
-    /// declined; the two differ only in the rounding of the projections).
+    /// relative (measured 1.3e-13 over these 400 problems, 145 solved and 255 infeasible or
+    /// with rank-deficient equalities, none declined; the two differ only in the rounding of
+    /// the projections).
     #[test]
     fn bound_form_takes_the_general_solvers_steps() {
         let mut state = 12_345u64;
@@ -551,12 +571,9 @@ mod tests {
             }
             let (c, d) = dense_bounds(&bounds, n);
             let general = min_norm(&a, &b, &c, &d);
+            // Fewer columns than rows (rank-deficient equalities) are reduced by both solvers.
             let Some(fast) = min_norm_bounds(&a, &b, &bounds) else {
-                // Declined: fewer columns than rows (rank-deficient equalities, which the
-                // general solver reduces or rejects) or a degenerate step; count the rest.
-                if n >= r {
-                    declined += 1;
-                }
+                declined += 1;
                 continue;
             };
             match (general, fast) {
