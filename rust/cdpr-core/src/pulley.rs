@@ -111,11 +111,6 @@ impl Pulley {
             tangent: self.axis * cb + n * sb,
         }
     }
-
-    /// The swivel angle [rad] of a unit direction `n` ⊥ `axis`.
-    fn angle_of(&self, n: &Vector3<f64>) -> f64 {
-        n.dot(&self.e_perp).atan2(n.dot(&self.e_ref))
-    }
 }
 
 /// Closed-form kinematics of a straight cable from the exit point `d` over `pulley` to the
@@ -133,11 +128,11 @@ pub fn straight(
 ) -> Result<PulleyKinematics, CdprError> {
     let a = pulley.axis;
     let v = b - d;
-    let proj = v - a * a.dot(&v);
-    let pn = proj.norm();
     let r = pulley.radius;
-    let psi = if pn > 1e-12 * v.norm().max(r) {
-        pulley.angle_of(&(proj / pn))
+    // The angle of the projection of B − D on the plane ⊥ a (its components on e_ref, e_perp).
+    let (pr, pp) = (v.dot(&pulley.e_ref), v.dot(&pulley.e_perp));
+    let psi = if pr.hypot(pp) > 1e-12 * v.norm().max(r) {
+        pp.atan2(pr)
     } else {
         0.0
     };
@@ -195,10 +190,16 @@ mod tests {
         out
     }
 
-    /// The closed form leaves A along the tangent to B, on the circle, in the pulley plane.
+    /// The closed form leaves A along the tangent to B, on the circle, in the pulley plane: on
+    /// the example cables, on an attachment just outside the pulley's circle, and on one above
+    /// and behind the pulley, wrapped by more than π.
     #[test]
     fn straight_cable_leaves_tangentially_towards_b() {
-        for (d, a, r, b) in cases() {
+        let mut all = cases();
+        let down = Vector3::new(0.0, 0.0, -1.0);
+        all.push((Vector3::zeros(), down, 0.5, Vector3::new(0.5, 0.0, -0.6)));
+        all.push((Vector3::zeros(), down, 0.05, Vector3::new(0.04, 0.0, 0.5)));
+        for (d, a, r, b) in all {
             let p = Pulley::new(r, a).unwrap();
             let k = straight(&d, &p, &b).unwrap();
             let g = k.geometry;
@@ -212,6 +213,9 @@ mod tests {
             let normal = p.axis.cross(&g.normal);
             assert!(normal.dot(&(b - d)).abs() < 1e-14 * chord);
             assert!(k.beta >= 0.0 && k.beta < 2.0 * PI);
+            if b[2] > d[2] {
+                assert!(k.beta > PI, "{}", k.beta); // above and behind: more than half a turn
+            }
         }
     }
 
