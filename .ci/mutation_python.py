@@ -80,6 +80,11 @@ def _configure(work: Path, modules: list[str]) -> None:
         f"pytest_add_cli_args_test_selection = {toml_list(tests)}\n"
         'also_copy = ["src/cdpr_fast", "tests", "examples"]\n'
         'pytest_add_cli_args = ["-q", "-p", "no:cacheprovider", "-x"]\n'
+        # mutmut's default forks each mutant from the process that ran the stats pass, whose
+        # rayon thread pool does not survive the fork: a mutant reaching a parallel Rust call
+        # then hangs on the pool's lock until mutmut calls it a timeout. A fork server that
+        # only imports and collects (no Rust call) gives every mutant a fresh pool.
+        'process_isolation = "forkserver"\n'
     )
     with open(work / "pyproject.toml", "a", encoding="utf-8") as fh:
         fh.write(table)
