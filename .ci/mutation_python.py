@@ -30,7 +30,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 TESTS: dict[str, list[str]] = {
-    "pose": ["tests/test_pose.py", "tests/test_pose_error_truths.py"],
+    "pose": ["tests/test_pose.py", "tests/test_pose_error_truths.py", "tests/test_input_checks.py"],
     "statics": [
         "tests/test_statics.py",
         "tests/test_pose_error_truths.py",
@@ -47,7 +47,12 @@ TESTS: dict[str, list[str]] = {
         "tests/test_headlines.py",
         "tests/test_mutation_survivors.py",
     ],
-    "workspace": ["tests/test_workspace.py", "tests/test_headlines.py"],
+    "workspace": [
+        "tests/test_workspace.py",
+        "tests/test_headlines.py",
+        "tests/test_input_checks.py",
+        "tests/test_mutation_survivors.py",
+    ],
 }
 """The test files that exercise each module (mutmut runs, per mutant, those of them that
 cover the mutated function)."""

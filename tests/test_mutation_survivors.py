@@ -9,11 +9,21 @@ matrix, one ``forward_statics`` per load case, and the columns written out by ha
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
+import scipy.linalg
 from cdpr_fast import Robot
 from cdpr_fast import dynamics as D
 from cdpr_fast import statics as S
+from cdpr_fast import workspace as W
+from cdpr_fast.errors import (
+    STATUS_DEGENERATE,
+    STATUS_INFEASIBLE,
+    STATUS_NOT_CONVERGED,
+    InvalidInputError,
+)
 
 
 @pytest.fixture(scope="module")
@@ -133,3 +143,284 @@ def test_pose_error_result_carries_its_inputs_and_the_forward_solutions(cogiro_h
         np.testing.assert_array_equal(res.poses[k], one.pose.as_array())
         np.testing.assert_array_equal(res.tensions[k], one.tensions)
         np.testing.assert_array_equal(res.position_error[k], one.pose.position - pose.position)
+
+
+# -- workspace sweeps: the frequency columns and the first-DSM-frequency search --------------
+
+R8_POSES = np.array(
+    [
+        [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+        [-0.3, 0.1, 0.8, 0.0, 0.0, 0.0],
+        [-1.6, -1.0, 0.6, 0.0, 0.0, 0.0],  # infeasible (c2 at tension_min)
+    ]
+)
+"""Two feasible poses of R8 and one outside its workspace."""
+
+
+def _quiet_sweep(robot, poses, quantities):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the summary warning of the infeasible pose
+        return W.sweep(robot, poses, quantities=quantities, progress=False)
+
+
+def _first_eigenfrequency(k, m):
+    """Lowest ``sqrt(λ)/2π`` [Hz] of ``K φ = λ M φ`` (SciPy's generalised eigensolver)."""
+    return float(np.sqrt(scipy.linalg.eigh(0.5 * (k + k.T), m, eigvals_only=True)[0]) / (2 * np.pi))
+
+
+def test_sweep_frequency_columns_are_the_single_pose_ones():
+    """Every frequency column of a sweep, in Hz, against the single-pose API and SciPy: the
+    spring and sag-static frequencies are the generalised eigenvalues of the spring and
+    catenary stiffness with the platform mass, the clamped-cable count is the ``J0`` of the
+    pose's own DSM at the sag-static frequency (docs/workspace.md#quantities), and the group
+    statuses are 0 where computed, the platform one matching the frequency one where no DSM
+    was built."""
+    robot = Robot.example("r8")
+    q = ("statics", "pose_error", "frequency", "platform_frequency")
+    res = _quiet_sweep(robot, R8_POSES, q)
+    d = res.data
+    np.testing.assert_array_equal(res.status, [0, 0, STATUS_INFEASIBLE])
+    for k in (0, 1):
+        st = S.inverse_statics(robot, R8_POSES[k])
+        sp = S.inverse_statics(robot, R8_POSES[k], model="spring")
+        m = D.mass_matrix(robot, st)
+        f_spring = _first_eigenfrequency(S.stiffness_matrix(robot, sp, model="spring"), m)
+        f_sag = _first_eigenfrequency(S.stiffness_matrix(robot, st), m)
+        # Two symmetric 6×6 eigensolvers on the same matrices: rounding (measured 6e-15).
+        assert d["first_frequency_spring"][k] == pytest.approx(f_spring, rel=1e-13)
+        assert d["first_frequency_sag_static"][k] == pytest.approx(f_sag, rel=1e-13)
+        j0, _ = D.dsm_core(robot, st).counts(np.array([2 * np.pi * f_sag]))
+        assert d["clamped_cable_modes_below_sag_static"][k] == j0[0]  # 8 and 6
+    assert np.isnan(d["first_frequency_spring"][2]) and np.isnan(d["first_frequency_sag_static"][2])
+    for key in ("frequency_status", "pose_error_status", "platform_frequency_status"):
+        assert d[key].dtype == np.float64, key
+        np.testing.assert_array_equal(d[key][:2], 0.0, err_msg=key)
+    np.testing.assert_array_equal(d["platform_frequency_status"], d["frequency_status"])
+
+
+class _SpringChain:
+    """A platform of mass ``M`` on a spring ``k1``, optionally carrying a "cable": a mass ``m2``
+    on a spring ``k2``, as the stand-in of a sweep's DSM for :func:`W._first_dsm_frequency`.
+
+    Condensed on the platform, ``K_R(ω) = k1 − M ω² + k2 m2 ω² / (m2 ω² − k2)``, with the pole
+    of the clamped "cable" at ``sqrt(k2/m2)``; the Wittrick–Williams count is ``J0 + s{K_R}``,
+    ``J0`` the clamped frequencies below ω (Wittrick and Williams, 1971). One entry per pose.
+    """
+
+    def __init__(self, k1, mass, k2, m2):
+        self.k1, self.mass, self.k2, self.m2 = (np.asarray(v, float) for v in (k1, mass, k2, m2))
+
+    def _kr(self, items, w):
+        k1, mass, k2, m2 = (v[items] for v in (self.k1, self.mass, self.k2, self.m2))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cable = np.where(m2 > 0, k2 * m2 * w**2 / (m2 * w**2 - k2), 0.0)
+        return k1 - mass * w**2 + cable
+
+    def counts(self, items, w):
+        j0 = (self.m2[items] > 0) & (self.m2[items] * w**2 > self.k2[items])
+        return j0.astype(np.int64), (self._kr(items, w) < 0).astype(np.int64)
+
+    def eigenvalues(self, items, w, index):
+        assert np.all(index == 0)  # the first mode: no negative eigenvalue below it
+        return self._kr(items, w)
+
+
+def test_first_dsm_frequency_brackets_from_below_the_start():
+    """The first natural frequency found from a start below it (the start doubled until the
+    count reaches 1, docs/workspace.md#quantities), against the closed forms: SciPy's 2×2
+    eigenproblem of the chain whose doublings jump over the band between the "cable" pole and
+    the second mode, and ``sqrt(k/M)`` of a lone oscillator, which has no second mode. A
+    negative stiffness is an unstable equilibrium (count 1 at zero frequency), a mode beyond
+    ``2⁶⁰`` starts is not converged, a pose not searched stays NaN with status 0."""
+    core = _SpringChain(
+        k1=[1.0, 4.0, -1.0, 1.0, 9.0], mass=[1.0] * 5, k2=[0.04, 0, 0, 0, 0], m2=[0.01, 0, 0, 0, 0]
+    )
+    start = np.array([0.3, 0.1, 1.0, 1e-20, 1.0])  # 0.3 → 0.6 → 1.2 (mode 0.993, pole 2.0)
+    ok = np.array([True, True, True, True, False])
+    omega, status = W._first_dsm_frequency(core, start, ok)
+    chain = np.sqrt(scipy.linalg.eigh([[1.04, -0.04], [-0.04, 0.04]], np.diag([1.0, 0.01]))[0])
+    assert chain[0] < 1.2 < 2.0 < chain[1] < 2.4  # the doublings 1.2, 2.4 skip (2.0, ω₂)
+    # Bisected to RTOL_FREQUENCY = 1e-9 (measured 1.6e-10 and 2.5e-10).
+    assert omega[0] == pytest.approx(chain[0], rel=1e-9)
+    assert omega[1] == pytest.approx(2.0, rel=1e-9)
+    assert np.isnan(omega[2:]).all()
+    np.testing.assert_array_equal(status, [0, 0, STATUS_DEGENERATE, STATUS_NOT_CONVERGED, 0])
+
+
+def test_a_failed_search_fails_the_pose_frequencies_and_keeps_the_statics(monkeypatch):
+    """Where the first-DSM-frequency search or the platform-mode search fails, the pose takes
+    its status and a message and loses all its frequencies, keeping its statics; a pose that
+    failed before keeps its own status (docs/workspace.md#quantities)."""
+    robot = Robot.example("r8")
+    q = ("statics", "frequency", "platform_frequency")
+    clean = _quiet_sweep(robot, R8_POSES, q)
+    search = W._first_dsm_frequency
+    platform = W.first_platform_modes
+
+    def failing_search(core, omega_sag, ok):
+        omega, status = search(core, omega_sag, ok)
+        omega[:2], status[:2] = np.nan, [STATUS_DEGENERATE, STATUS_NOT_CONVERGED]
+        return omega, status
+
+    monkeypatch.setattr(W, "_first_dsm_frequency", failing_search)
+    res = _quiet_sweep(robot, R8_POSES, q)
+    np.testing.assert_array_equal(
+        res.status, [STATUS_DEGENERATE, STATUS_NOT_CONVERGED, STATUS_INFEASIBLE]
+    )
+    assert res.messages[0].startswith("natural frequencies: unstable equilibrium")
+    assert res.messages[1] == (
+        f"natural frequencies: no mode found below {2**60} x the sag-static frequency"
+    )
+    assert res.messages[2] == clean.messages[2]
+    np.testing.assert_array_equal(res.data["frequency_status"][:2], res.status[:2])
+    for key in (
+        "first_frequency_dsm",
+        "first_frequency_spring",
+        "first_frequency_sag_static",
+        "clamped_cable_modes_below_sag_static",
+    ):
+        assert np.isnan(res.data[key][:2]).all(), key
+    np.testing.assert_array_equal(res.data["tensions"], clean.data["tensions"])
+
+    def failing_platform(core, omega_start, ok, **kw):
+        omega, near, status, messages = platform(core, omega_start, ok, **kw)
+        status, messages = status.copy(), list(messages)
+        status[[0, 2]] = STATUS_NOT_CONVERGED
+        messages[0] = messages[2] = "platform modes: no platform mode found"
+        return omega, near, status, messages
+
+    monkeypatch.setattr(W, "_first_dsm_frequency", search)
+    monkeypatch.setattr(W, "first_platform_modes", failing_platform)
+    res = _quiet_sweep(robot, R8_POSES, q)
+    np.testing.assert_array_equal(res.status, [STATUS_NOT_CONVERGED, 0, STATUS_INFEASIBLE])
+    assert res.messages == ["platform modes: no platform mode found", "", clean.messages[2]]
+
+
+@pytest.mark.parametrize("load", [25.0, [10.0, 0.0, -30.0, 0.0, 2.0, 0.0]])
+def test_sweep_pose_error_is_under_the_load_given(load):
+    """The pose error of a sweep is that of :func:`S.pose_error` under the load given (a mass
+    or a wrench), at every pose, chunk by chunk; ``progress`` hears of every chunk, and the
+    result keeps the load and the grid's axes."""
+    robot = Robot.example("r8")
+    g = W.grid(robot, x=(-0.3, 0.3, 3), y=0.1, z=(0.9, 1.1, 2))
+    calls = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = W.sweep(
+            robot,
+            g,
+            quantities=("statics", "pose_error"),
+            load=load,
+            chunk=4,
+            progress=lambda done, total: calls.append((done, total)),
+        )
+    assert calls == [(1, 2), (2, 2)]
+    assert res.grid_shape == (3, 1, 2) and res.axes.keys() == {"x", "y", "z"}
+    for key, v in g.axes.items():
+        np.testing.assert_array_equal(res.axes[key], v)
+    assert res.success.all()
+    mass, wrench = (load, np.zeros(6)) if np.ndim(load) == 0 else (0.0, np.asarray(load))
+    assert res.load["added_mass"] == mass
+    np.testing.assert_array_equal(res.load["wrench"], wrench)
+    for k, pose in enumerate(np.asarray(g)):
+        pe = S.pose_error(robot, pose, [load])
+        # The same forward solve from the same start: rounding of the norm (measured 2e-16).
+        assert res.data["pose_error_catenary"][k] == pytest.approx(
+            np.linalg.norm(pe.position_error[0]), rel=1e-13
+        )
+
+
+# -- statics: load cases given as masses only, loads as an array, bad loads named ------------
+
+
+def test_forward_statics_batch_of_masses_alone_is_one_forward_statics_per_mass(cogiro_home):
+    """Without wrenches, the added masses alone make the load cases (one solve each, from the
+    same start), and with neither there is one case: the platform weight."""
+    robot, st = cogiro_home
+    l0 = st.unstrained_lengths
+    masses = np.array([0.0, 15.0, 40.0])
+    b = S.forward_statics_batch(robot, l0, added_masses=masses, initial_pose=st.pose)
+    assert b.poses.shape == (3, 6) and np.all(b.status == 0)
+    for k, mass in enumerate(masses):
+        one = S.forward_statics(robot, l0, added_mass=mass, initial_pose=st.pose)
+        # The same deterministic Newton solve from the same start: bit for bit (measured).
+        np.testing.assert_array_equal(b.poses[k], one.pose.as_array())
+    assert b.poses[2, 2] < b.poses[1, 2] < b.poses[0, 2]  # heavier sits lower
+    alone = S.forward_statics_batch(robot, l0, initial_pose=st.pose)
+    assert alone.poses.shape == (1, 6)
+    np.testing.assert_array_equal(alone.poses[0], b.poses[0])
+
+
+def test_pose_error_takes_the_loads_as_an_array(cogiro_home):
+    """An array of masses is the same loads as the list of them."""
+    robot, st = cogiro_home
+    from_list = S.pose_error(robot, st.pose, [25.0, 40.0])
+    from_array = S.pose_error(robot, st.pose, np.array([25.0, 40.0]))
+    np.testing.assert_array_equal(from_array.position_error, from_list.position_error)
+    np.testing.assert_array_equal(from_array.added_mass, [25.0, 40.0])
+    # The heavier load moves the platform further down.
+    assert from_list.position_error[1, 2] < from_list.position_error[0, 2] < 0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"loads": 5.0}, "loads"),
+        ({"loads": "25"}, "loads"),
+        ({"loads": np.array(5.0)}, "loads"),
+        ({"loads": []}, "loads"),
+        ({"loads": [10.0, -5.0]}, "loads[1]"),
+        ({"loads": [np.nan]}, "loads[0]"),
+        ({"loads": [10.0, [1.0, 2.0]]}, "loads[1]"),
+        ({"loads": [10.0, "heavy"]}, "loads[1]"),
+        ({"loads": [10.0], "model": "chord"}, "model"),
+        ({"loads": [10.0], "commanded": "exact"}, "commanded"),
+    ],
+)
+def test_pose_error_bad_input_is_named(cogiro_home, kwargs, field):
+    """A bad load or model is an InvalidInputError naming it (the load by its index)."""
+    robot, st = cogiro_home
+    with pytest.raises(InvalidInputError) as info:
+        S.pose_error(robot, st.pose, **kwargs)
+    assert info.value.field == field
+
+
+def test_point_platform_takes_forces_as_three_or_six_numbers():
+    """A point platform's wrench is 3 forces or 6 numbers with a zero moment, the same load; a
+    small force moves it by ``K⁻¹ f`` (``K`` the stiffness of :func:`S.stiffness_matrix`); a
+    moment, in any component of any row, is refused naming the row."""
+    robot = Robot.example("camera4")
+    st = S.inverse_statics(robot, robot.home_pose.position)
+    l0 = st.unstrained_lengths
+    f = np.array([0.05, -0.03, -0.1])
+    three = S.forward_statics_batch(robot, l0, wrenches=[[0.0] * 3, f], initial_pose=st.pose)
+    six = S.forward_statics_batch(
+        robot, l0, wrenches=[[0.0] * 6, [*f, 0.0, 0.0, 0.0]], initial_pose=st.pose
+    )
+    np.testing.assert_array_equal(six.poses, three.poses)
+    moved = three.poses[1, :3] - three.poses[0, :3]
+    linear = np.linalg.solve(S.stiffness_matrix(robot, st), f)
+    # First order in the load: the second-order term (measured 1.4e-3 relative, 10x the load
+    # gives 1.3e-2).
+    np.testing.assert_allclose(moved, linear, rtol=0, atol=5e-3 * np.abs(linear).max())
+    for component in (3, 5):
+        bad = np.zeros((2, 6))
+        bad[1, component] = 1.0
+        with pytest.raises(InvalidInputError, match="no moment") as info:
+            S.forward_statics_batch(robot, l0, wrenches=bad, initial_pose=st.pose)
+        assert info.value.field == "wrenches[1]"
+
+
+def test_wrench_rows_are_checked_row_by_row_and_one_wrench_takes_any_shape(cogiro_home):
+    """A non-finite wrench is named by its row; one wrench may come in any shape holding its
+    6 numbers (the same load)."""
+    robot, st = cogiro_home
+    bad = np.zeros((3, 6))
+    bad[2, 4] = np.nan
+    with pytest.raises(InvalidInputError, match="finite") as info:
+        S.forward_statics_batch(robot, st.unstrained_lengths, wrenches=bad)
+    assert info.value.field == "wrenches[2]"
+    w = np.array([10.0, -5.0, 3.0, 0.5, 0.2, -0.1])
+    flat = S.inverse_statics(robot, st.pose, wrench=w)
+    square = S.inverse_statics(robot, st.pose, wrench=w.reshape(2, 3))
+    np.testing.assert_array_equal(square.tensions, flat.tensions)
