@@ -22,6 +22,7 @@ from cdpr_fast.errors import (
     STATUS_DEGENERATE,
     STATUS_INFEASIBLE,
     STATUS_NOT_CONVERGED,
+    InfeasiblePoseError,
     InvalidInputError,
 )
 
@@ -424,3 +425,136 @@ def test_wrench_rows_are_checked_row_by_row_and_one_wrench_takes_any_shape(cogir
     flat = S.inverse_statics(robot, st.pose, wrench=w)
     square = S.inverse_statics(robot, st.pose, wrench=w.reshape(2, 3))
     np.testing.assert_array_equal(square.tensions, flat.tensions)
+
+
+@pytest.mark.parametrize("load", [{"added_mass": 60.0}, {"wrench": [0.0, 0.0, -600.0]}])
+def test_infeasible_reasons_solve_again_under_the_same_load(load):
+    """The tension a pose needs beyond ``tension_max`` (the reason appended to the error) is
+    the exit-point tension of the same pose under the same load without the upper bounds
+    (docs/statics.md#why-a-pose-is-infeasible): an added mass or a wrench that overloads the
+    camera's cables is part of it."""
+    cam = Robot.example("camera4")  # tension_max 3000 N; the pose needs 434 N unloaded
+    with pytest.raises(InfeasiblePoseError) as info:
+        S.inverse_statics(cam, [0.0, 0.0, 14.0], **load)
+    needed = float(str(info.value).split("exit points), ")[1].split(" N")[0])
+    free = S.inverse_statics(
+        cam.with_cable_properties(tension_max=np.inf), [0.0, 0.0, 14.0], **load
+    )
+    # Printed to 6 significant digits (3090.09 N and 3141.53 N).
+    assert needed == pytest.approx(free.tensions_exit.max(), rel=1e-5)
+    assert needed > 3000.0
+
+
+def test_straight_cables_have_no_knee_in_the_reasons():
+    """The least tension of a sagging cable (the knee) is a reason only for the catenary model:
+    a straight massless cable holds any tension down to 0."""
+    cam = Robot.example("camera4")
+    pose = [14.0, 10.0, 1.0]
+    reasons = {}
+    for model in ("spring", "catenary"):
+        with pytest.raises(InfeasiblePoseError) as info:
+            S.inverse_statics(cam, pose, model=model)
+        reasons[model] = str(info.value)
+    assert "sagging cables cannot go below" in reasons["catenary"]
+    assert "sagging cables" not in reasons["spring"]
+
+
+def test_trajectory_of_the_spring_model_commands_the_spring_lengths():
+    """``model="spring"``: the commanded lengths are those of the straight-spring inverse
+    statics of each pose, so their difference from the spring lengths is zero."""
+    robot = Robot.example("r8")
+    path = np.linspace([-0.5, -0.3, 0.9, 0.0, 0.0, 0.0], [0.5, 0.3, 1.3, 0.0, 0.0, 0.02], 12)
+    tr = S.trajectory(robot, path, model="spring")
+    cold = S.inverse_statics_batch(robot, path, model="spring")
+    assert tr.model == "spring" and np.all(tr.status == 0)
+    # One QP per pose, warm start or not: the same solve (measured bit for bit).
+    np.testing.assert_array_equal(tr.unstrained_lengths, cold.unstrained_lengths)
+    np.testing.assert_array_equal(tr.tensions, cold.tensions)
+    np.testing.assert_array_equal(tr.length_difference, 0.0)
+
+
+def test_trajectory_of_a_point_platform_refuses_any_rotation():
+    """A point platform has no orientation: a path with a rotation in any component is refused
+    (``field`` ``"poses"``), one without is solved."""
+    cam = Robot.example("camera4")
+    assert np.all(S.trajectory(cam, [[0.0, 0.0, 8.0], [1.0, 0.0, 8.0]]).status == 0)
+    for component in (3, 5):
+        path = np.zeros((2, 6))
+        path[:, 2] = 8.0
+        path[1, component] = 0.1
+        with pytest.raises(InvalidInputError, match="no orientation") as info:
+            S.trajectory(cam, path)
+        assert info.value.field == "poses"
+
+
+# -- statics: every field of a single result ------------------------------------------------
+
+
+def test_single_result_fields_obey_the_cable_and_platform_balance():
+    """The fields of one solution against mechanics: ``(fx, fz)`` is the force of the platform
+    on each cable in its vertical plane, so its norm is the tension at B and the cables' forces
+    on the platform have ``−fz`` up and ``|fx|`` across; those forces carry the weight; the
+    residual is that of a converged solve; a cable capped by ``tension_max`` is flagged and
+    sits on the cap at its exit point."""
+    robot = Robot.example("r8")
+    pose = [0.5, 0.3, 1.2, 0.0, 0.0, 0.0]
+    st = S.inverse_statics(robot, pose)
+    # Rounding of two norms of the same components (measured 2.2e-16).
+    np.testing.assert_allclose(np.hypot(st.fx, st.fz), st.tensions, rtol=1e-14)
+    np.testing.assert_allclose(st.forces[:, 2], -st.fz, rtol=1e-14)
+    np.testing.assert_allclose(np.hypot(*st.forces[:, :2].T), np.abs(st.fx), rtol=1e-14)
+    weight = robot.platform.mass * robot.gravity
+    # Sum of eight forces of ~30 N: rounding (measured 1.4e-14 N).
+    np.testing.assert_allclose(st.forces.sum(axis=0), [0.0, 0.0, weight], rtol=0, atol=1e-13)
+    assert isinstance(st.residual, float) and 0 <= st.residual < 4e-13  # measured 4.0e-14
+    assert isinstance(st.nit, int) and st.nit >= 1
+    assert not st.at_max.any()
+    cap = 0.99 * st.tensions_exit.max()
+    capped = S.inverse_statics(robot.with_cable_properties(tension_max=cap), pose)
+    np.testing.assert_array_equal(capped.at_max, st.tensions_exit > cap)  # the one over, c5
+    # The active bound of the QP, to rounding (measured 0).
+    np.testing.assert_allclose(capped.tensions_exit[capped.at_max], cap, rtol=1e-12)
+
+
+def test_forward_result_is_a_solution_of_its_model_and_robot(cogiro_home):
+    """A forward solution says which model solved it, belongs to its robot, keeps its solved
+    state (its stiffness is that of the inverse solution it reproduces) and says it found a
+    (stable) equilibrium."""
+    robot, st = cogiro_home
+    fw = S.forward_statics(robot, st.unstrained_lengths, initial_pose=st.pose)
+    assert fw.model == "catenary" and fw.robot is robot
+    assert fw.message == "equilibrium found" and fw.stable
+    k_inverse = S.stiffness_matrix(robot, st)
+    # The same equilibrium from the lengths back (the pose bit for bit): rounding of the
+    # stiffness evaluation (measured 1.5e-13 of the largest entry, 4e5 N/m).
+    np.testing.assert_allclose(
+        S.stiffness_matrix(robot, fw), k_inverse, rtol=0, atol=1e-12 * np.abs(k_inverse).max()
+    )
+    assert S.forward_statics(robot, st.unstrained_lengths, model="spring").model == "spring"
+
+
+def test_a_straight_cable_longer_than_its_chord_goes_slack():
+    """Spring model: a cable whose unstrained length exceeds its chord carries no force and is
+    named as slack in the message."""
+    robot = Robot.example("r8")
+    sp = S.inverse_statics(robot, robot.home_pose, model="spring")
+    l0 = sp.unstrained_lengths.copy()
+    l0[2] += 0.05
+    fw = S.forward_statics(robot, l0, model="spring")
+    np.testing.assert_array_equal(fw.slack, np.arange(robot.m) == 2)
+    assert fw.tensions[2] == 0.0
+    assert fw.message.endswith(f"; slack cables: ['{robot.cable_names[2]}']")
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, np.nan])
+def test_forward_statics_refuses_a_length_not_positive_and_finite(cogiro_home, bad):
+    """Unstrained lengths are finite and > 0; the bad one is named by its index."""
+    robot, st = cogiro_home
+    l0 = st.unstrained_lengths.copy()
+    l0[3] = bad
+    with pytest.raises(InvalidInputError, match="finite and > 0") as info:
+        S.forward_statics(robot, l0)
+    assert info.value.field == "unstrained_lengths[3]"
+    with pytest.raises(InvalidInputError) as info:
+        S.forward_statics(robot, st.unstrained_lengths, initial_pose=[1.0, 2.0])
+    assert info.value.field == "initial_pose"
