@@ -558,3 +558,40 @@ def test_forward_statics_refuses_a_length_not_positive_and_finite(cogiro_home, b
     with pytest.raises(InvalidInputError) as info:
         S.forward_statics(robot, st.unstrained_lengths, initial_pose=[1.0, 2.0])
     assert info.value.field == "initial_pose"
+
+
+def test_exit_points_in_a_box_are_a_solid_hull_not_a_footprint():
+    """Exit points spread in 3-D (FC8, a 4 m cube) bound the platform by their convex hull:
+    above them, over their footprint, it is outside (docs/statics.md#why-a-pose-is-infeasible)."""
+    fc8 = Robot.example("fc8")
+    above, centre = S.infeasibility_reasons(
+        fc8, [[0.0, 0.0, 4.5, 0.0, 0.0, 0.0], [0.0, 0.0, 2.0, 0.0, 0.0, 0.0]], ["", ""]
+    )
+    assert "the position (0, 0, 4.5) m is outside the convex hull of the exit points" in above
+    assert centre == []
+
+
+def test_inverse_statics_batch_is_one_inverse_statics_per_pose_under_the_load():
+    """The batch's wrench and added mass reach every pose (one solve each), its result knows
+    its model and robot, and its infeasibility reasons are solved under the same load and
+    model (the camera overloaded past ``tension_max``; straight cables have no knee)."""
+    robot = Robot.example("r8")
+    poses = np.array([[0.0, 0.0, 1.0, 0.0, 0.0, 0.0], [0.2, -0.1, 1.1, 0.0, 0.0, 0.02]])
+    wrench = np.array([5.0, -3.0, -10.0, 0.2, 0.0, 0.1])
+    for model in ("catenary", "spring"):
+        b = S.inverse_statics_batch(robot, poses, model=model, wrench=wrench, added_mass=2.0)
+        assert b.model == model and b.robot is robot
+        for k, pose in enumerate(poses):
+            one = S.inverse_statics(robot, pose, model=model, wrench=wrench, added_mass=2.0)
+            # The same solve: bit for bit (measured).
+            np.testing.assert_array_equal(b.tensions[k], one.tensions)
+    cam = Robot.example("camera4")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the summary warning of the failed poses
+        heavy = S.inverse_statics_batch(cam, [[0.0, 0.0, 14.0]], added_mass=60.0)
+        pushed = S.inverse_statics_batch(cam, [[0.0, 0.0, 14.0]], wrench=[0.0, 0.0, -600.0])
+        spring = S.inverse_statics_batch(cam, [[14.0, 10.0, 1.0]], model="spring")
+    # 3090.09 N and 3141.53 N, as the single-pose solves (exit-point tension without bounds).
+    assert "it needs, at the winch ends (exit points), 3090.09 N" in heavy.messages[0]
+    assert "it needs, at the winch ends (exit points), 3141.53 N" in pushed.messages[0]
+    assert spring.status[0] == STATUS_INFEASIBLE and "sagging" not in spring.messages[0]
