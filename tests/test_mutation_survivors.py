@@ -595,3 +595,19 @@ def test_inverse_statics_batch_is_one_inverse_statics_per_pose_under_the_load():
     assert "it needs, at the winch ends (exit points), 3090.09 N" in heavy.messages[0]
     assert "it needs, at the winch ends (exit points), 3141.53 N" in pushed.messages[0]
     assert spring.status[0] == STATUS_INFEASIBLE and "sagging" not in spring.messages[0]
+
+
+def test_infeasibility_reasons_default_to_the_catenary_model():
+    """Called alone, the reasons are those of the catenary model (the knee of a sagging cable
+    at ``tension_min``, as :func:`S.inverse_statics` appends them), for poses given as
+    integers too; the spring model has no knee."""
+    cam = Robot.example("camera4")
+    with pytest.raises(InfeasiblePoseError) as info:
+        S.inverse_statics(cam, [14.0, 9.0, 1.0])
+    core_message, appended = str(info.value).split("; why: ")
+    (default,) = S.infeasibility_reasons(cam, [[14, 9, 1, 0, 0, 0]], [core_message])
+    assert default == [appended]
+    assert appended.startswith("sagging cables cannot go below")
+    assert S.infeasibility_reasons(cam, [[14, 9, 1, 0, 0, 0]], [core_message], model="spring") == [
+        []
+    ]
