@@ -14,7 +14,7 @@ import warnings
 import numpy as np
 import pytest
 import scipy.linalg
-from cdpr_fast import Robot
+from cdpr_fast import Pose, Robot
 from cdpr_fast import dynamics as D
 from cdpr_fast import statics as S
 from cdpr_fast import workspace as W
@@ -611,3 +611,49 @@ def test_infeasibility_reasons_default_to_the_catenary_model():
     assert S.infeasibility_reasons(cam, [[14, 9, 1, 0, 0, 0]], [core_message], model="spring") == [
         []
     ]
+
+
+def test_inextensible_knee_obeys_the_catenary_tension_identity():
+    """Along a catenary the tension grows with height, ``T_upper − T_lower = w Δy`` (Irvine,
+    *Cable Structures*, 1981, §2.2): over the same family of catenaries through both ends, the
+    least tension at B with B the upper end exceeds the one with B the lower end by ``w h``.
+    Vertical limits: 0 hanging from A, ``w |rise|`` standing on it; the result broadcasts."""
+    span = np.array([[5.0], [10.0]])
+    rise = np.array([0.5, 1.0, 3.0])
+    w = 2.0
+    upper = S.inextensible_knee(span, -rise, w)  # A below B: B is the upper end
+    lower = S.inextensible_knee(span, rise, w)
+    assert upper.shape == lower.shape == (2, 3)
+    # Two minimisations of the same family: rounding (measured 1.0e-13 N on 15 N).
+    np.testing.assert_allclose(upper - lower, np.broadcast_to(w * rise, (2, 3)), rtol=0, atol=1e-12)
+    assert S.inextensible_knee(0.0, 2.0, 3.0) == 0.0
+    assert S.inextensible_knee(0.0, -2.0, 3.0) == pytest.approx(6.0, rel=1e-15)
+
+
+def test_poses_as_pose_objects_or_positions_are_the_same_poses():
+    """A batch of :class:`Pose` objects, one Pose, or ``(n, 3)`` positions (zero rotation) are
+    the same poses as their ``(n, 6)`` array; a Pose of a point platform with a rotation is
+    named by its index."""
+    robot = Robot.example("r8")
+    rows = np.array([[0.0, 0.0, 1.0, 0.0, 0.0, 0.0], [0.2, -0.1, 1.1, 0.0, 0.0, 0.0]])
+    ref = S.inverse_statics_batch(robot, rows)
+    assert ref.items == "pose"
+    objects = [Pose(position=r[:3], rotation=r[3:]) for r in rows]
+    for given in (objects, rows[:, :3]):
+        np.testing.assert_array_equal(S.inverse_statics_batch(robot, given).tensions, ref.tensions)
+    one = S.inverse_statics_batch(robot, objects[1])
+    np.testing.assert_array_equal(one.tensions, ref.tensions[1:])
+    cam = Robot.example("camera4")
+    tilted = [Pose(position=[0.0, 0.0, 8.0]), Pose(position=[0.0, 0.0, 8.0], rotation=[0, 0, 0.1])]
+    with pytest.raises(InvalidInputError, match="no orientation") as info:
+        S.inverse_statics_batch(cam, tilted)
+    assert info.value.field == "poses[1]"
+
+
+def test_a_negative_added_mass_is_refused():
+    """An added mass is finite and >= 0 kg."""
+    robot = Robot.example("r8")
+    for bad in (-1.0, np.inf):
+        with pytest.raises(InvalidInputError, match="finite and >= 0") as info:
+            S.inverse_statics(robot, robot.home_pose, added_mass=bad)
+        assert info.value.field == "added_mass"
