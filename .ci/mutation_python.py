@@ -30,7 +30,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 TESTS: dict[str, list[str]] = {
-    "pose": ["tests/test_pose.py", "tests/test_pose_error_truths.py", "tests/test_input_checks.py"],
+    "pose": [
+        "tests/test_pose.py",
+        "tests/test_pose_error_truths.py",
+        "tests/test_input_checks.py",
+        "tests/test_mutation_survivors.py",
+    ],
     "statics": [
         "tests/test_statics.py",
         "tests/test_pose_error_truths.py",

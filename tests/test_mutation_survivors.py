@@ -1,10 +1,12 @@
-"""Tests written from surviving mutants (mutmut on statics.py, dynamics.py; .ci/mutation_python.py).
+"""Tests written from surviving mutants (mutmut on the physics modules; .ci/mutation_python.py).
 
-Each test pins a behaviour that a surviving mutant changed without any test noticing: the
-damping arguments of ``log_determinant``, the added masses and start pose of
-``forward_statics_batch``, and the column names (with units) of a trajectory's table. The
-truths are computed here from independent calls: NumPy's ``slogdet`` of the dynamic stiffness
-matrix, one ``forward_statics`` per load case, and the columns written out by hand.
+Each test pins a behaviour that a surviving mutant changed without any test noticing. The
+truths are independent of the code under test: NumPy's ``slogdet`` and SciPy's generalised
+eigensolver on the package's matrices, the closed forms of a spring chain (the
+Wittrick–Williams count of a condensed two-mass model), the catenary tension identity
+``T_upper − T_lower = w h``, the balance of the cable forces with the weight, the first-order
+response ``K⁻¹ f`` to a small force, and single-pose calls that a batch or a sweep must equal.
+Argument checks that a mutant loosened are pinned by the error type and the field it names.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from cdpr_fast.errors import (
     InfeasiblePoseError,
     InvalidInputError,
 )
+from cdpr_fast.pose import rotation_matrix, rotation_vector
 
 
 @pytest.fixture(scope="module")
@@ -657,3 +660,39 @@ def test_a_negative_added_mass_is_refused():
         with pytest.raises(InvalidInputError, match="finite and >= 0") as info:
             S.inverse_statics(robot, robot.home_pose, added_mass=bad)
         assert info.value.field == "added_mass"
+
+
+# -- pose: wrong shapes named, improper rotations refused ------------------------------------
+
+
+def _rotation_identity():
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.identity()
+
+
+@pytest.mark.parametrize(
+    ("call", "field"),
+    [
+        (lambda: rotation_matrix([1.0, 2.0]), "rotation"),
+        (lambda: rotation_vector(np.eye(2)), "matrix"),
+        (lambda: Pose(rotation=[0.1, 0.2, 0.3, 0.4]), "rotation"),
+        (lambda: Pose.from_matrix(np.eye(3), position=[1.0, 2.0]), "position"),
+        (lambda: Pose.from_rotation(_rotation_identity(), position=[1.0, 2.0]), "position"),
+        (lambda: Pose().compose_increment([0.0, 0.0, 0.0], [0.1, 0.2]), "dtheta"),
+        (lambda: Pose().compose_increment([0.1, 0.2], [0.0, 0.0, 0.0]), "dp"),
+    ],
+)
+def test_pose_arrays_of_the_wrong_shape_are_named(call, field):
+    """Each vector or matrix of a pose has its shape; a wrong one is an InvalidInputError naming
+    the argument."""
+    with pytest.raises(InvalidInputError, match="shape") as info:
+        call()
+    assert info.value.field == field
+
+
+def test_a_reflection_is_not_a_rotation():
+    """``-I`` is orthonormal with ``det = −1``: no rotation vector, the determinant reported."""
+    with pytest.raises(InvalidInputError, match=r"det = -1 \(expected \+1\)") as info:
+        rotation_vector(-np.eye(3))
+    assert info.value.field == "matrix"
