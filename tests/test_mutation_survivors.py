@@ -696,3 +696,15 @@ def test_a_reflection_is_not_a_rotation():
     with pytest.raises(InvalidInputError, match=r"det = -1 \(expected \+1\)") as info:
         rotation_vector(-np.eye(3))
     assert info.value.field == "matrix"
+
+
+def test_forward_statics_takes_a_cable_shorter_than_a_metre():
+    """Lengths need only be > 0: FC8 near its lower corner has a 0.905 m cable, and the forward
+    solve of its inverse lengths returns to the pose."""
+    fc8 = Robot.example("fc8")
+    pose = [1.3, 1.3, 0.9, 0.0, 0.0, 0.0]
+    st = S.inverse_statics(fc8, pose)
+    assert st.unstrained_lengths.min() < 1.0
+    fw = S.forward_statics(fc8, st.unstrained_lengths, initial_pose=pose)
+    # Newton from the solution itself: measured 0 (8.8e-14 m at another pose).
+    np.testing.assert_allclose(fw.pose.as_array(), st.pose.as_array(), rtol=0, atol=1e-12)
