@@ -708,3 +708,22 @@ def test_forward_statics_takes_a_cable_shorter_than_a_metre():
     fw = S.forward_statics(fc8, st.unstrained_lengths, initial_pose=pose)
     # Newton from the solution itself: measured 0 (8.8e-14 m at another pose).
     np.testing.assert_allclose(fw.pose.as_array(), st.pose.as_array(), rtol=0, atol=1e-12)
+
+
+def test_trajectory_carries_its_wrench_and_added_mass():
+    """The load carried along a path reaches every pose: the commanded lengths and tensions are
+    those of :func:`S.inverse_statics_batch` under the same wrench and added mass, and the
+    spring lengths those of the spring model under it."""
+    robot = Robot.example("r8")
+    path = np.linspace([-0.3, -0.2, 0.9, 0.0, 0.0, 0.0], [0.3, 0.2, 1.2, 0.0, 0.0, 0.01], 8)
+    load = {"wrench": [5.0, -3.0, -10.0, 0.2, 0.0, 0.1], "added_mass": 2.0}
+    tr = S.trajectory(robot, path, **load)
+    cold = S.inverse_statics_batch(robot, path, **load)
+    spring = S.inverse_statics_batch(robot, path, model="spring", **load)
+    # Warm against cold starts of the same sequential QPs: the solve's tolerance (measured
+    # 2.4e-15 and 3.3e-15 relative).
+    np.testing.assert_allclose(tr.unstrained_lengths, cold.unstrained_lengths, rtol=3e-14)
+    np.testing.assert_allclose(tr.tensions, cold.tensions, rtol=3e-14)
+    np.testing.assert_array_equal(tr.unstrained_lengths_spring, spring.unstrained_lengths)
+    unloaded = S.trajectory(robot, path)
+    assert np.all(tr.tensions.sum(axis=1) > unloaded.tensions.sum(axis=1))  # 2 kg and 10 N down
