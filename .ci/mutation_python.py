@@ -30,7 +30,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 TESTS: dict[str, list[str]] = {
-    "pose": ["tests/test_pose.py", "tests/test_pose_error_truths.py"],
+    "pose": [
+        "tests/test_pose.py",
+        "tests/test_pose_error_truths.py",
+        "tests/test_input_checks.py",
+        "tests/test_mutation_survivors.py",
+    ],
     "statics": [
         "tests/test_statics.py",
         "tests/test_pose_error_truths.py",
@@ -47,7 +52,12 @@ TESTS: dict[str, list[str]] = {
         "tests/test_headlines.py",
         "tests/test_mutation_survivors.py",
     ],
-    "workspace": ["tests/test_workspace.py", "tests/test_headlines.py"],
+    "workspace": [
+        "tests/test_workspace.py",
+        "tests/test_headlines.py",
+        "tests/test_input_checks.py",
+        "tests/test_mutation_survivors.py",
+    ],
 }
 """The test files that exercise each module (mutmut runs, per mutant, those of them that
 cover the mutated function)."""
@@ -80,6 +90,11 @@ def _configure(work: Path, modules: list[str]) -> None:
         f"pytest_add_cli_args_test_selection = {toml_list(tests)}\n"
         'also_copy = ["src/cdpr_fast", "tests", "examples"]\n'
         'pytest_add_cli_args = ["-q", "-p", "no:cacheprovider", "-x"]\n'
+        # mutmut's default forks each mutant from the process that ran the stats pass, whose
+        # rayon thread pool does not survive the fork: a mutant reaching a parallel Rust call
+        # then hangs on the pool's lock until mutmut calls it a timeout. A fork server that
+        # only imports and collects (no Rust call) gives every mutant a fresh pool.
+        'process_isolation = "forkserver"\n'
     )
     with open(work / "pyproject.toml", "a", encoding="utf-8") as fh:
         fh.write(table)
