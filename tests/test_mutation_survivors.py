@@ -197,8 +197,8 @@ def test_sweep_frequency_columns_are_the_single_pose_ones():
         assert d["clamped_cable_modes_below_sag_static"][k] == j0[0]  # 8 and 6
     assert np.isnan(d["first_frequency_spring"][2]) and np.isnan(d["first_frequency_sag_static"][2])
     for key in ("frequency_status", "pose_error_status", "platform_frequency_status"):
-        assert d[key].dtype == np.float64, key
-        np.testing.assert_array_equal(d[key][:2], 0.0, err_msg=key)
+        assert d[key].dtype == np.int32, key
+        np.testing.assert_array_equal(d[key][:2], 0, err_msg=key)
     np.testing.assert_array_equal(d["platform_frequency_status"], d["frequency_status"])
 
 
@@ -507,9 +507,11 @@ def test_single_result_fields_obey_the_cable_and_platform_balance():
     np.testing.assert_allclose(st.forces[:, 2], -st.fz, rtol=1e-14)
     np.testing.assert_allclose(np.hypot(*st.forces[:, :2].T), np.abs(st.fx), rtol=1e-14)
     weight = robot.platform.mass * robot.gravity
-    # Sum of eight forces of ~30 N: rounding (measured 1.4e-14 N).
-    np.testing.assert_allclose(st.forces.sum(axis=0), [0.0, 0.0, weight], rtol=0, atol=1e-13)
-    assert isinstance(st.residual, float) and 0 <= st.residual < 4e-13  # measured 4.0e-14
+    # The solve stops at a residual of 1e-12 of the weight (measured 1.3e-13 N here).
+    np.testing.assert_allclose(
+        st.forces.sum(axis=0), [0.0, 0.0, weight], rtol=0, atol=1e-12 * weight
+    )
+    assert isinstance(st.residual, float) and 0 <= st.residual < 1e-12 * weight
     assert isinstance(st.nit, int) and st.nit >= 1
     assert not st.at_max.any()
     cap = 0.99 * st.tensions_exit.max()
