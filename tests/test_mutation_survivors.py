@@ -176,7 +176,7 @@ def test_sweep_frequency_columns_are_the_single_pose_ones():
     """Every frequency column of a sweep, in Hz, against the single-pose API and SciPy: the
     spring and sag-static frequencies are the generalised eigenvalues of the spring and
     catenary stiffness with the platform mass, the clamped-cable count is the ``J0`` of the
-    pose's own DSM at the sag-static frequency (docs/workspace.md#quantities), and the group
+    pose's own DSM at the sag-static frequency (docs/workspace.md#the-sweep), and the group
     statuses are 0 where computed, the platform one matching the frequency one where no DSM
     was built."""
     robot = Robot.example("r8")
@@ -231,7 +231,7 @@ class _SpringChain:
 
 def test_first_dsm_frequency_brackets_from_below_the_start():
     """The first natural frequency found from a start below it (the start doubled until the
-    count reaches 1, docs/workspace.md#quantities), against the closed forms: SciPy's 2×2
+    count reaches 1, docs/workspace.md#the-sweep), against the closed forms: SciPy's 2×2
     eigenproblem of the chain whose doublings jump over the band between the "cable" pole and
     the second mode, and ``sqrt(k/M)`` of a lone oscillator, which has no second mode. A
     negative stiffness is an unstable equilibrium (count 1 at zero frequency), a mode beyond
@@ -254,7 +254,7 @@ def test_first_dsm_frequency_brackets_from_below_the_start():
 def test_a_failed_search_fails_the_pose_frequencies_and_keeps_the_statics(monkeypatch):
     """Where the first-DSM-frequency search or the platform-mode search fails, the pose takes
     its status and a message and loses all its frequencies, keeping its statics; a pose that
-    failed before keeps its own status (docs/workspace.md#quantities)."""
+    failed before keeps its own status (docs/workspace.md#the-sweep)."""
     robot = Robot.example("r8")
     q = ("statics", "frequency", "platform_frequency")
     clean = _quiet_sweep(robot, R8_POSES, q)
