@@ -275,12 +275,13 @@ def test_ctrl_c_stops_a_long_sweep_early():
     start = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        workspace.sweep(robot, grid)  # one chunk of 400 poses, several seconds in all
+        workspace.sweep(robot, grid)  # one chunk of 400 poses
     stopped = time.perf_counter()
     timer.join()
     assert sent, "the interrupt was not sent"
-    # The whole sweep takes about 3 s; stopping within 1 s of the signal shows it stopped
-    # inside the chunk (the measured latency, quoted in the benchmark, is far below).
+    # The whole sweep takes about 45 s (every pose infeasible, about 0.1 s each: the radial
+    # cables' nearly dependent wrench rows send each QP to the QR solver); stopping within 1 s
+    # of the signal shows it stopped inside the chunk (the measured latency is far below).
     assert stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after Ctrl-C"
     assert stopped - start < 2.0
 
